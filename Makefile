@@ -22,7 +22,7 @@ NB_TIMEOUT ?= 600
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
 # Only lint folders that exist, so a missing folder is not a lint failure.
-LINT_PATHS := $(wildcard src tests benchmarks .ci/*.py book/_ext)
+LINT_PATHS := $(wildcard src tests benchmarks examples .ci/*.py book/_ext)
 
 # Notebooks need the inline backend (figures in the book); only library tests use Agg.
 export PYTHONHASHSEED := 0

@@ -9,8 +9,8 @@ noise level, the share of records whose verdict is the hidden effect
 (``none``: an empty verdict); the confusion matrix (rows hidden, columns
 claimed) pools all noise levels.
 
-Reduced size, so that it finishes in under 10 minutes on two cores (about
-3 minutes per seed): the stored run uses two seeds per cell (each cell is
+Reduced size, so that it finishes in about 12 minutes on two cores (about
+6 minutes per seed): the stored run uses two seeds per cell (each cell is
 then 0, 50 or 100 %), records of 4 s for the drivelines and 5 s for the
 quarter car (the test suite's lengths).
 All diagnoses run in one batch (:func:`nvhlib.diagnosis.diagnose_many`,

@@ -36,7 +36,9 @@ def test_white_noise_residual_passes_whiteness_and_lash_fails():
     )
     c = compare(build_problem(sc, rec))
     tests = c.residual_tests()
-    assert all(t["whiteness"] < 0.5 for t in tests.values())
+    # the powertrain accelerometer reads noise only: both engines are grounded
+    assert tests["a_pt"]["whiteness"] >= 0.8
+    assert all(t["whiteness"] < 0.5 for ch, t in tests.items() if ch != "a_pt")
     starts, share = c.windows(0.2)
     assert share.sum() == pytest.approx(1.0)
     assert "driveshaft" in c.twists

@@ -5,9 +5,10 @@ parameters perturbed by up to +-30 % from nominal, 2 % white noise, 200 Hz,
 4 s long for the drivelines and 5 s for the quarter car (whose refits cost
 little; its friction needs the longer record at seed 7); the first 60 %
 calibrates, the rest scores.  The true effect must
-rank first among *all* the scenario's candidates and be claimed, with its
-parameters within +-15 % (the issue's tolerance; the fits reach about 1-5 %
-at 2 % noise); a record without a hidden effect must give an empty verdict.
+rank first among *all* the scenario's candidates and be claimed, and its
+refit must recover the effect's parameters within +-15 % (the issue's
+tolerance; the fits reach about 1-8 % at 2 % noise); a record without a
+hidden effect must give an empty verdict.
 
 All diagnoses of the module run once, in one batch whose candidate refits
 share a two-process pool (:func:`nvhlib.diagnosis.diagnose_many`); the tests
@@ -29,19 +30,16 @@ from nvhlib.synthetic import make_record
 DURATION = {"tipin_shuffle": 4.0, "clutch_stickslip": 4.0, "quarter_car": 5.0}
 LADDER_HIDDEN = [("engine_mount_compliance", "T_e"), ("gear_lash", "driveshaft")]
 
-#: Known failures (strict: a case that starts passing is reported).
-KNOWN = {
-    ("tipin_shuffle", "engine_mount_compliance"): "seed 7, 4 s: the calibrated starting model "
-    "absorbs the housing roll (held-out NRMSE 0.040 at 2 % noise; adding the mount gains "
-    "-0.1 %); tipin_B's mount is found only on the ladder's second rung",
-    ("tipin_shuffle", "tire_compliance"): "seed 7: a tyre in series with the drive shaft is "
-    "absorbed by calibrating k_d (wheel inertia 3 kg m^2 against 139 kg m^2 of vehicle); the "
-    "starting model reaches held-out NRMSE 0.040 and no candidate gains more than 0.1 %, in 4 s "
-    "and in 6 s records",
-    ("tipin_shuffle", "hooke_joint"): "seed 7: ranked first, but the held-out gain is 6.5 % "
-    "(4 s record; 4.5 % in 6 s) against the 10 % claim threshold",
-    ("clutch_stickslip", "nonlinear_stiffness"): "seed 7: a hardening drive shaft is taken for "
-    "gear lash (gain 38.7 %, claimed) - the two are confused in this driveline",
+#: Known failures of the ranking (strict: a case that starts passing is reported).
+KNOWN = {}
+#: Known failures of the parameter recovery (the effect is ranked first and claimed).
+KNOWN_PARAMETERS = {
+    ("clutch_stickslip", "nonlinear_stiffness"): "seed 7, 4 s: ranked first and claimed (gain "
+    "80 %), but the knee comes out 16 % high and the stiffness ratio 19 % low: the record "
+    "leaves a flat valley in which k_d, the knee and the ratio trade off (training cost 0.5686 "
+    "there, 0.5690 at the local optimum next to the truth, 0.608 at the true values) and the "
+    "reported sigmas are 1-2 %; over seeds 7-14 the knee and ratio are within 15 % in 5 of 8 "
+    "records (seed 11: +19 %/-23 %, seed 13: knee +121 %)",
 }
 HIDDEN = [(n, c) for n, sc in SCENARIOS.items() for c in sc.candidates if c[0] != "none"]
 CASES = [
@@ -49,6 +47,13 @@ CASES = [
     if (n, c[0]) in KNOWN
     else (n, c)
     for n, c in HIDDEN
+]
+PARAMETER_CASES = [
+    pytest.param(n, c, marks=pytest.mark.xfail(strict=True, reason=KNOWN_PARAMETERS[(n, c[0])]))
+    if (n, c[0]) in KNOWN_PARAMETERS
+    else (n, c)
+    for n, c in HIDDEN
+    if (n, c[0]) not in KNOWN
 ]
 IDS = [f"{n}-{c[0]}" for n, c in HIDDEN]
 
@@ -106,15 +111,25 @@ def batch():
 
 
 @pytest.mark.parametrize(("name", "hidden"), CASES, ids=IDS)
-def test_hidden_effect_ranked_first_and_recovered(batch, name, hidden):
-    sc = get_scenario(name)
-    rec, d = batch[(name, hidden[0])]
+def test_hidden_effect_ranked_first_and_claimed(batch, name, hidden):
+    _rec, d = batch[(name, hidden[0])]
     assert (d.best.effect, d.best.site) == hidden, str(d)
     assert d.verdict == [hidden[0]], str(d)
+
+
+@pytest.mark.parametrize(
+    ("name", "hidden"),
+    PARAMETER_CASES,
+    ids=[f"{n}-{c[0]}" for n, c in HIDDEN if (n, c[0]) not in KNOWN],
+)
+def test_hidden_effect_parameters_recovered(batch, name, hidden):
+    sc = get_scenario(name)
+    rec, d = batch[(name, hidden[0])]
+    fitted = {c.effect: c for c in d.candidates}[hidden[0]]
     truth = rec.metadata["synthetic"]["truth"]["parameters"]
     names = [p.name for p in get_effect(hidden[0]).apply(sc.model(), hidden[1])[1]]
     for pname in names:
-        got = d.best.parameters[pname]["value_si"]
+        got = fitted.parameters[pname]["value_si"]
         assert got == pytest.approx(truth[pname], rel=0.15), (pname, got, truth[pname])
 
 

@@ -39,8 +39,17 @@ from scipy.optimize import least_squares
 
 from .effects.library import get_effect
 from .effects.simulate import simulate, single_thread_blas
+from .scenarios import GROUND
 
-__all__ = ["Problem", "CalibrationResult", "calibrate", "build_problem", "operating_velocity"]
+__all__ = [
+    "Problem",
+    "CalibrationResult",
+    "calibrate",
+    "calibrate_multistart",
+    "build_problem",
+    "operating_velocity",
+    "rigid_velocity",
+]
 
 
 @dataclass
@@ -132,13 +141,17 @@ class Problem:
         return out
 
     def offsets(self):
-        """Value of each output channel at the operating point (speed channel only)."""
+        """Value of each output channel at the operating point.
+
+        Velocity channels carry the operating speed; the records start there
+        in steady state, so the mean of the first 0.1 s is their offset.
+        Other channels have none.
+        """
         off = {ch: 0.0 for ch in self.scenario.outputs}
-        if self.scenario.speed is not None:
-            ch = self.scenario.speed[0]
-            # the records start at the operating point: average the first 0.1 s
-            n0 = max(1, min(len(self.measurement.time) // 10, int(0.1 * self.scenario.sample_rate)))
-            off[ch] = float(np.mean(self.measurement.outputs[ch][:n0]))
+        n0 = max(1, min(len(self.measurement.time) // 10, int(0.1 * self.scenario.sample_rate)))
+        for ch in self.scenario.outputs:
+            if self.scenario.output_spec(ch, self.model).startswith("velocity:"):
+                off[ch] = float(np.mean(self.measurement.outputs[ch][:n0]))
         return off
 
     def simulate(self, values=None, substeps=4):
@@ -151,30 +164,43 @@ class Problem:
         """
         values = self.values if values is None else values
         sc = self.scenario
-        specs = [spec for spec, _f, _u in sc.outputs.values()]
+        specs = [sc.output_spec(ch, self.model) for ch in sc.outputs]
         v0 = operating_velocity(self, values)
+        time = self.measurement.time
         sim = simulate(
             self.model,
             values,
-            self.measurement.time,
+            time,
             self.inputs(),
-            specs,
+            [spec for spec in specs if spec != GROUND],
             operating_velocity=v0,
             substeps=substeps,
         )
         off = self.offsets()
-        out = {ch: off[ch] + f * sim.outputs[spec] for ch, (spec, f, _u) in sc.outputs.items()}
+        still = np.zeros(len(time))
+        out = {
+            ch: off[ch] + f * (still if spec == GROUND else sim.outputs[spec])
+            for (ch, (_s, f, _u)), spec in zip(sc.outputs.items(), specs, strict=True)
+        }
         out["_sim"] = sim
         return out
 
     def residuals(self, values=None, window=None):
-        """Normalised residuals ``(measured - simulated) / std(measured)``, channels stacked."""
+        """Normalised residuals, channels stacked.
+
+        Each channel's residual ``measured - simulated`` is divided by the
+        standard deviation of the measured channel over the training window,
+        or by the scenario's ``reference_level`` of the channel where that is
+        larger.
+        """
         window = self.train if window is None else window
         y = self.simulate(values)
         parts = []
         for ch in self.scenario.outputs:
             meas = self.measurement.outputs[ch]
-            scale = np.std(meas[self.train]) or 1.0
+            # a channel that hardly moves is not weighed as if it were all noise
+            scale = max(np.std(meas[self.train]), self.scenario.reference_level.get(ch, 0.0))
+            scale = scale or 1.0
             parts.append((meas[window] - y[ch][window]) / scale)
         return np.concatenate(parts)
 
@@ -237,23 +263,65 @@ def operating_velocity(problem, values):
     has no Hooke joint (the only element that needs it).
     """
     from .effects.elements import HookeJoint
-    from .linear import LinearSystem
 
     sc = problem.scenario
     if sc.speed is None or not any(
         isinstance(e, HookeJoint) for e in problem.model.elements.values()
     ):
         return None
-    lin = LinearSystem(problem.model, values)
-    _u, s, vt = np.linalg.svd(lin.K)
+    speed = problem.offsets()[sc.speed[0]]
+    return rigid_velocity(problem.model, values, sc.speed[1], speed)
+
+
+def rigid_velocity(model, values, dof, speed):
+    """Velocity of every coordinate in rigid-body rotation at a given speed [rad/s].
+
+    Parameters
+    ----------
+    model : nvhlib.model.Model
+        A model whose stiffness matrix may have one rigid-body mode.
+    values : dict of str to float
+        A value for every symbol [SI].
+    dof : str
+        Body (or ``body.dof``) whose speed is given.
+    speed : float
+        Its speed [rad/s].
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        Zero when the model has no rigid-body mode or the mode leaves ``dof``
+        still.  Nonlinear elements with a stiffness (lash, hardening spring,
+        clutch) count as rigid links.
+
+    Examples
+    --------
+    >>> from nvhlib.scenarios import get_scenario
+    >>> sc = get_scenario("tipin_shuffle")
+    >>> v = rigid_velocity(sc.model(), sc.values, "engine", 100.0)
+    >>> [round(float(x), 3) for x in v]  # independent coordinates: engine, gearbox, vehicle
+    [100.0, 100.0, 12.5]
+    """
+    from .effects.simulate import element_lever, nonlinear_elements
+    from .linear import LinearSystem
+
+    lin = LinearSystem(model, values)
+    # the nonlinear elements that carry a stiffness (lash, hardening spring,
+    # clutch) tie their ports together in steady rotation too
+    K = np.array(lin.K, dtype=float)
+    scale = max(float(np.abs(np.diag(K)).max()), 1.0)
+    for e in nonlinear_elements(model):
+        if getattr(e, "k", None) is not None:
+            G = element_lever(model, lin, e)
+            K = K + scale * np.outer(G, G)
+    _u, s, vt = np.linalg.svd(K)
     mode = vt[-1]
     if s[-1] > 1e-9 * max(s[0], 1.0):
         return np.zeros(lin.n)
-    dof = [d for d in lin.dof_names if d.startswith(sc.speed[1] + ".")][0]
-    j = lin.dof_names.index(dof)
+    name = dof if "." in dof else [d for d in lin.dof_names if d.startswith(dof + ".")][0]
+    j = lin.dof_names.index(name)
     if abs(mode[j]) < 1e-12:
         return np.zeros(lin.n)
-    speed = problem.offsets()[sc.speed[0]]
     return mode / mode[j] * speed
 
 
@@ -362,3 +430,84 @@ def calibrate(problem, start=None, max_nfev=None, progress=False):
         int(count[0]),
         list(free),
     )
+
+
+def calibrate_multistart(problem, scan, keep=2, start=None, max_nfev=None):
+    """Calibration from the best points of a coarse scan (for multi-modal costs).
+
+    Effects such as lash, friction or a progressive spring make the cost
+    multi-modal in their own parameters: from a single start the local
+    search can stop far from the true value (and even worse than the model
+    without the effect, which the scan's weak end contains).  The cost is
+    evaluated on a grid over the ``scan`` parameters (three points per
+    parameter, at 1/6, 1/2 and 5/6 of its log range, plus the starting
+    value), the other free parameters held at their starting values; the
+    local search then runs from the starting point and from the ``keep - 1``
+    cheapest other grid points, and the best result is returned.
+
+    Parameters
+    ----------
+    problem : Problem
+        Model, record and free parameters (see :func:`build_problem`).
+    scan : sequence of str
+        Free parameters to scan (at most 3: the grid has ``4 ** len(scan)`` points).
+    keep : int
+        Local searches to run (the first from the starting point).
+    start : dict, optional
+        Starting values [SI] (default the problem's values).
+    max_nfev : int, optional
+        Budget of each local search (see :func:`calibrate`).
+
+    Returns
+    -------
+    CalibrationResult
+        The best local search; ``nfev`` counts the scan too.
+
+    Raises
+    ------
+    ValueError
+        For a scanned name that is not a free parameter, or more than 3.
+
+    Examples
+    --------
+    >>> from nvhlib.scenarios import get_scenario
+    >>> from nvhlib.synthetic import make_record
+    >>> sc = get_scenario("quarter_car")
+    >>> rec = make_record(sc, duration=2.0, noise=0.0, perturb=0.0, seed=1)
+    >>> res = calibrate_multistart(build_problem(sc, rec), ["k_s"], keep=1)
+    >>> round(res.estimates["k_s"] / sc.values["k_s"], 3)
+    1.0
+    """
+    import itertools
+
+    free = {p.name: p for p in problem.free}
+    bad = [n for n in scan if n not in free]
+    if bad or len(scan) > 3:
+        raise ValueError(
+            f"calibrate_multistart: scan needs at most 3 free parameters of {sorted(free)}, "
+            f"got {list(scan)}"
+        )
+    base = dict(problem.values)
+    base.update(start or {})
+    axes = []
+    for name in scan:
+        p = free[name]
+        span = math.log(p.upper / p.lower)
+        axes.append([base[name]] + [p.lower * math.exp(f * span) for f in (1 / 6, 1 / 2, 5 / 6)])
+    scored = []
+    for point in itertools.product(*axes):
+        trial = dict(base)
+        trial.update(dict(zip(scan, point, strict=True)))
+        r = problem.residuals(trial)
+        cost = float(r @ r) if np.all(np.isfinite(r)) else np.inf
+        scored.append((cost, len(scored), trial))
+    # the starting point itself is always refined (so that the scan can only
+    # improve on a single local search), then the cheapest other grid points
+    first, rest = scored[0], sorted(scored[1:], key=lambda item: item[:2])
+    best = None
+    for _cost, _k, trial in [first, *rest[: max(0, keep - 1)]]:
+        res = calibrate(problem, start={n: trial[n] for n in free}, max_nfev=max_nfev)
+        if best is None or res.cost < best.cost:
+            best = res
+    best.nfev += len(scored)
+    return best

@@ -263,7 +263,13 @@ def _scenario(args):
     print(f"{d['name']}: {d['title']}")
     print("DOFs: " + ", ".join(d["dofs"]))
     print("inputs: " + ", ".join(f"{c['channel']} [{c['unit']}]" for c in d["inputs"]))
-    print("outputs: " + ", ".join(f"{c['channel']} [{c['unit']}]" for c in d["outputs"]))
+    print("outputs:")
+    for c in d["outputs"]:
+        print(
+            f"  {c['channel']} [{c['unit']}] = {c['scale']:g} x "
+            + " | ".join(c["alternatives"])
+            + " (first the model has)" * (len(c["alternatives"]) > 1)
+        )
     for p in d["free_parameters"]:
         print(
             f"free: {p['name']} = {p['nominal']:g} {p['unit']} in [{p['lower']:g}, {p['upper']:g}]"

@@ -27,7 +27,8 @@ residual :math:`e = y - \\hat y` over the scored samples:
 Plots are in :mod:`nvhlib.diagnosis_plots`.
 """
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.signal import welch
@@ -38,12 +39,17 @@ __all__ = ["Comparison", "compare", "nrmse", "BANDS"]
 BANDS = ((0.5, 5.0), (5.0, 15.0), (15.0, 40.0), (40.0, 100.0))
 
 
-def nrmse(measured, simulated):
+def nrmse(measured, simulated, reference=0.0):
     """Normalised root-mean-square error ``||y - y_hat|| / ||y - mean(y)||`` [1].
 
     Parameters
     ----------
     measured, simulated : ndarray, shape (N,)
+    reference : float
+        Smallest standard deviation to normalise by [unit of ``y``]: where the
+        channel moves less than this (a sensor that reads little more than
+        its own noise), the error is divided by ``sqrt(N) * reference``
+        instead.
 
     Returns
     -------
@@ -57,7 +63,7 @@ def nrmse(measured, simulated):
     """
     y = np.asarray(measured, float)
     e = y - np.asarray(simulated, float)
-    den = np.linalg.norm(y - y.mean())
+    den = max(float(np.linalg.norm(y - y.mean())), math.sqrt(y.size) * reference)
     return float(np.linalg.norm(e) / den) if den > 0 else float(np.linalg.norm(e))
 
 
@@ -81,6 +87,12 @@ class Comparison:
     units : dict of str to str
     label : str
         Model description (effects added).
+    features : dict or None
+        Shuffle-feature channels and tip-in event times, where the scenario has them.
+    twist_units : dict of str to tuple of str
+        Units of each connection's twist and twist rate.
+    reference : dict of str to float
+        Smallest normalising standard deviation of a channel (see :func:`nrmse`) [SI].
     """
 
     time: np.ndarray
@@ -94,6 +106,7 @@ class Comparison:
     label: str = ""
     features: object = None
     twist_units: dict = None
+    reference: dict = field(default_factory=dict)
 
     def plot(self, kind="overlay", ax=None, **kwargs):
         """Plot the comparison (see :mod:`nvhlib.diagnosis_plots`).
@@ -134,12 +147,24 @@ class Comparison:
         """float : sample rate [Hz]."""
         return 1.0 / (self.time[1] - self.time[0])
 
+    def channel_errors(self):
+        """NRMSE of each channel in the scored window.
+
+        Returns
+        -------
+        dict of str to float
+            :func:`nrmse` of each output channel [1].
+        """
+        w = self.window
+        ref = self.reference
+        return {
+            c: nrmse(self.measured[c][w], self.simulated[c][w], ref.get(c, 0.0))
+            for c in self.measured
+        }
+
     def error(self):
         """Mean NRMSE over the channels in the scored window [1]."""
-        w = self.window
-        return float(
-            np.mean([nrmse(self.measured[c][w], self.simulated[c][w]) for c in self.measured])
-        )
+        return float(np.mean(list(self.channel_errors().values())))
 
     def metrics(self):
         """Per-channel metrics over the scored window.
@@ -155,7 +180,7 @@ class Comparison:
         out = {}
         for ch in self.measured:
             y, yh = self.measured[ch][w], self.simulated[ch][w]
-            e = nrmse(y, yh)
+            e = nrmse(y, yh, self.reference.get(ch, 0.0))
             f, Syy = welch(y - y.mean(), fs=self.fs, nperseg=min(256, y.size))
             _, See = welch(y - yh, fs=self.fs, nperseg=min(256, y.size))
             bands = {}
@@ -177,6 +202,35 @@ class Comparison:
                 }
         return out
 
+    def scale(self, channel):
+        """Normalising scale of a channel: its standard deviation, or its reference level.
+
+        Parameters
+        ----------
+        channel : str
+            An output channel.
+
+        Returns
+        -------
+        float
+            ``max(std(measured), reference level)`` [SI unit of the channel];
+            1 for a channel that is constant and has no reference level.
+        """
+        return max(float(np.std(self.measured[channel])), self.reference.get(channel, 0.0)) or 1.0
+
+    def residual_energy(self):
+        """Residual energy per sample, all channels normalised by :meth:`scale`.
+
+        Returns
+        -------
+        ndarray, shape (N,)
+            :math:`\\sum_c (e_c / s_c)^2` [1].
+        """
+        energy = np.zeros(self.time.size)
+        for ch, e in self.residual.items():
+            energy += (e / self.scale(ch)) ** 2
+        return energy
+
     def windows(self, length=0.2):
         """Share of the residual energy in consecutive windows.
 
@@ -190,13 +244,11 @@ class Comparison:
         starts : ndarray
             Window start times [s].
         share : ndarray
-            Fraction of the total residual energy (all channels normalised by
-            their measured standard deviation) in each window [1].
+            Fraction of the total residual energy (:meth:`residual_energy`)
+            in each window [1].
         """
         n = max(1, int(round(length * self.fs)))
-        energy = np.zeros(self.time.size)
-        for ch, e in self.residual.items():
-            energy += (e / (np.std(self.measured[ch]) or 1.0)) ** 2
+        energy = self.residual_energy()
         k = energy.size // n
         per = energy[: k * n].reshape(k, n).sum(axis=1)
         return self.time[: k * n : n], per / per.sum()
@@ -236,7 +288,8 @@ class Comparison:
             Per channel: ``whiteness`` (fraction of autocorrelation lags
             inside the band, 0.95 expected for white noise), ``max_xcorr``
             (largest absolute cross-correlation with any input over lags -max_lag..max_lag,
-            in units of the 95 % band).
+            in units of the 95 % band).  A residual that is exactly zero
+            counts as white (1.0, 0.0).
         """
         out = {}
         w = self.window
@@ -244,6 +297,10 @@ class Comparison:
             e = e[w] - e[w].mean()
             N = e.size
             band = 1.96 / np.sqrt(N)
+            if not e @ e > 0:
+                # an exact fit (a sensor that reads zero, modelled as zero): nothing to test
+                out[ch] = {"whiteness": 1.0, "max_xcorr": 0.0}
+                continue
             ac = np.array([e[:-k] @ e[k:] for k in range(1, max_lag + 1)]) / (e @ e)
             xc = 0.0
             for u in self.inputs.values():
@@ -291,11 +348,8 @@ def compare(problem, values=None, window=None):
     fn = np.sort(np.abs(lam[lam.imag > 1e-6].imag)) / (2 * np.pi) if wn.size else np.array([])
     label = " + ".join(e for e, _s in problem.effects) or "starting model"
     features = None
-    acc = [
-        ch
-        for ch, (spec, _f, _u) in problem.scenario.outputs.items()
-        if spec.startswith("acceleration:")
-    ]
+    sc = problem.scenario
+    acc = [ch for ch in sc.outputs if sc.output_spec(ch, problem.model).startswith("acceleration:")]
     if problem.scenario.speed is not None and acc:
         T = next(iter(m.inputs.values()))
         rises = np.nonzero((np.diff(T) > 0) & (np.abs(np.diff(T)) > 0.02 * np.ptp(T)))[0]
@@ -322,6 +376,7 @@ def compare(problem, values=None, window=None):
         label,
         features,
         _twist_units(problem.model, sim.twists),
+        dict(problem.scenario.reference_level),
     )
 
 

@@ -6,10 +6,15 @@ candidate effect that applies, adds it, recalibrates the free parameters
 and the effect's, and scores the result on the **held-out** rest of the
 record, which no fit has seen.  Candidates are ranked by held-out error.
 
-The verdict claims an effect only when both
+The verdict claims an effect only when all of
 
-* the held-out error (mean NRMSE over the output channels) falls by more
-  than ``threshold`` (default 10 %) relative to the starting model, and
+* the held-out NRMSE of at least one output channel falls by more than
+  ``threshold`` (default 10 %) relative to the starting model (an effect
+  often shows in one sensor only: an angled propeller shaft in the body
+  acceleration, a tyre's slip in the wheel speed; averaged over the
+  channels it would be diluted),
+* the held-out error (mean NRMSE over the output channels) falls, so that
+  no channel pays for another, and
 * the Bayesian information criterion on the training window,
   :math:`\\mathrm{BIC} = N\\ln(\\lVert r\\rVert^2/N) + n_p\\ln N`, falls by more
   than 10 ("very strong" evidence on the Kass-Raftery scale);
@@ -27,7 +32,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .calibration import build_problem, calibrate
+from .calibration import build_problem, calibrate, calibrate_multistart
 from .compare import compare
 from .effects.library import get_effect
 
@@ -67,6 +72,12 @@ class CandidateResult:
     claimed : bool
     warnings : list of str
     residual_tests : dict
+    bic : float
+        Bayesian information criterion of the calibration.
+    values : dict of str to float
+        Every symbol's value after calibration [SI].
+    channel_errors : dict of str to float
+        Held-out NRMSE of each output channel [1].
     """
 
     effect: str
@@ -81,6 +92,7 @@ class CandidateResult:
     residual_tests: dict
     bic: float = 0.0
     values: dict = field(default_factory=dict)
+    channel_errors: dict = field(default_factory=dict)
 
     def as_dict(self):
         """JSON-ready form."""
@@ -95,6 +107,7 @@ class CandidateResult:
             "parameters": self.parameters,
             "warnings": self.warnings,
             "residual_tests": self.residual_tests,
+            "channel_errors": self.channel_errors,
         }
 
 
@@ -246,7 +259,8 @@ def diagnose(
     train_fraction : float
         Leading fraction of the record used for calibration; the rest scores.
     threshold : float
-        Relative held-out improvement required to claim an effect [1].
+        Relative fall of one channel's held-out NRMSE required to claim an
+        effect [1] (with a falling mean NRMSE and BIC; see the module docstring).
     processes : int, optional
         Worker processes for the candidate refits (``1`` runs serially).
     progress : bool
@@ -577,13 +591,18 @@ def _assemble(job, base, results):
         b.residual_tests,
         b_bic,
         b.values,
+        b.channel_errors,
     )
     ranked = [none]
     for r in results:
         c = r["result"]
         c.improvement = 1.0 - c.heldout_error / b_err if b_err > 0 else 0.0
         c.delta_bic = c.bic - b_bic
-        c.claimed = bool(c.improvement > threshold and c.delta_bic < -BIC_MARGIN)
+        c.claimed = bool(
+            _best_channel_gain(b.channel_errors, c.channel_errors) > threshold
+            and c.improvement > 0
+            and c.delta_bic < -BIC_MARGIN
+        )
         c.evidence = _evidence(c, base["comparison"], r["comparison"], scenario) + c.evidence
         ranked.append(c)
     if not any(c.claimed for c in ranked):
@@ -632,7 +651,12 @@ def _refit(task):
     problem = build_problem(
         sc, meas, effects, values=task["start"], train_fraction=task["train_fraction"]
     )
-    cal = calibrate(problem)
+    eff, site = task["candidate"] or ("none", "model")
+    names = []
+    if task["candidate"]:
+        names = [p.name for p in get_effect(eff).apply(_base_model(sc, task["base"]), site)[1]]
+    # an effect's own parameters make the cost multi-modal: scan them first
+    cal = calibrate_multistart(problem, names[:3]) if names else calibrate(problem)
     problem.values = cal.values
     cmp_ = compare(problem)
     N = cal.n_samples
@@ -647,10 +671,8 @@ def _refit(task):
             "identifiable": cal.identifiable[p.name],
             "value_si": cal.estimates[p.name],
         }
-    eff, site = task["candidate"] or ("none", "model")
     fitted = []
     if task["candidate"]:
-        names = [p.name for p in get_effect(eff).apply(_base_model(sc, task["base"]), site)[1]]
         for name in names:
             q = params[name]
             fitted.append(
@@ -670,6 +692,7 @@ def _refit(task):
         cmp_.residual_tests(),
         bic,
         cal.values,
+        cmp_.channel_errors(),
     )
     return {"result": result, "values": cal.values, "comparison": cmp_}
 
@@ -712,6 +735,22 @@ def _bar(items, progress):
     return tqdm(items, desc="candidate refits")
 
 
+def _channel_gains(base, cand):
+    """Relative fall of each channel's held-out NRMSE against the starting model [1]."""
+    return {ch: 1.0 - cand[ch] / base[ch] for ch in base if base[ch] > 0 and ch in cand}
+
+
+def _best_channel_gain(base, cand):
+    """Largest relative fall of a channel's held-out NRMSE [1] (0 without channels)."""
+    return max(_channel_gains(base, cand).values(), default=0.0)
+
+
+def _best_channel(base, cand):
+    """Channel whose held-out NRMSE falls most (``None`` without channels)."""
+    gains = _channel_gains(base, cand)
+    return max(gains, key=gains.get) if gains else None
+
+
 def _noise_words(none):
     tests = none.residual_tests
     white = np.mean([t["whiteness"] for t in tests.values()]) if tests else float("nan")
@@ -726,7 +765,7 @@ def _evidence(cand, base_cmp, cand_cmp, scenario):
     eff, site = cand.effect, cand.site
     t = base_cmp.time
     res = base_cmp.residual
-    energy = sum((e / (np.std(base_cmp.measured[ch]) or 1.0)) ** 2 for ch, e in res.items())
+    energy = base_cmp.residual_energy()
     total = energy.sum()
     words = []
     twist = base_cmp.twists.get(site)
@@ -753,7 +792,7 @@ def _evidence(cand, base_cmp, cand_cmp, scenario):
                 f"({100 * near.mean():.0f} % of the record)"
             )
     elif eff in ("hooke_joint", "engine_mount_compliance", "tire_compliance"):
-        ch = next(iter(res))
+        ch = _best_channel(base_cmp.channel_errors(), cand.channel_errors) or next(iter(res))
         f, P = base_cmp.residual_psd(ch)
         fpk = f[np.argmax(P[1:]) + 1]
         words.append(
@@ -774,4 +813,12 @@ def _evidence(cand, base_cmp, cand_cmp, scenario):
         f"{cand.heldout_error / (1 - cand.improvement) if cand.improvement < 1 else 0:.4f}"
         f" ({100 * cand.improvement:+.0f} %), BIC change {cand.delta_bic:+.0f}"
     )
+    base_ch = base_cmp.channel_errors()
+    best = _best_channel(base_ch, cand.channel_errors)
+    if best is not None and len(base_ch) > 1:
+        words.append(
+            f"largest gain in channel {best}: held-out NRMSE {cand.channel_errors[best]:.4f} "
+            f"against {base_ch[best]:.4f} "
+            f"({100 * _best_channel_gain(base_ch, cand.channel_errors):+.0f} %)"
+        )
     return words

@@ -20,7 +20,7 @@ the source of each are in ``data/parameters/scenario_<name>.json``.
 """
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -28,7 +28,10 @@ from .effects.library import FreeParameter, get_effect
 from .model import Model, Motion
 from .parameters import load_parameters
 
-__all__ = ["Scenario", "SCENARIOS", "register_scenario", "get_scenario"]
+__all__ = ["Scenario", "SCENARIOS", "GROUND", "register_scenario", "get_scenario"]
+
+#: Output alternative of a sensor on a body the model holds fixed: it reads zero.
+GROUND = "ground"
 
 
 @dataclass
@@ -49,15 +52,27 @@ class Scenario:
         Channel -> ``(model input, SI unit)``.
     outputs : dict of str to tuple
         Channel -> ``(output specification, scale, SI unit)``: the channel is
-        ``scale`` times the model output.
+        ``scale`` times the model output.  The specification may be a tuple
+        of alternatives, tried in order, for a sensor whose body only some
+        models have: ``("velocity:wheel", "velocity:vehicle")`` reads the
+        wheel where an effect has added one, and the vehicle (whose hub the
+        wheel is) where not; the alternative ``"ground"`` stands for a
+        sensor on a body the model holds fixed, which reads zero
+        (``("acceleration:housing", "ground")``: an accelerometer on the
+        powertrain, which a model with a grounded engine keeps still).
+        Velocity channels are compared as deviations from their initial
+        value (the records start in steady state).
     free : list of FreeParameter
         Parameters to calibrate.
     candidates : list of tuple of str
         ``(effect, site)`` pairs; ``("none", "model")`` is always added.
     speed : tuple or None
-        ``(output channel, rigid-body DOF)``: the channel measures a speed and
-        is compared as a deviation from its initial value; ``None`` if no
-        channel carries an operating speed.
+        ``(output channel, rigid-body DOF)``: the channel whose initial value
+        is the operating speed of that DOF (it sets the rigid-body rotation
+        of the whole driveline: the Hooke joint's absolute angle, and the
+        operating point of synthetic records); ``None`` if no channel
+        carries an operating speed.  Every velocity channel is compared as a
+        deviation from its initial value.
     excitation : callable or None
         ``excitation(time, rng) -> dict`` of input channels for synthetic records.
     operating_speed : float
@@ -66,6 +81,21 @@ class Scenario:
         Citation key of the source paper.
     notes : str
         How the reduced model relates to the paper's.
+    sample_rate : float
+        Sample rate of synthetic records [Hz].
+    sources : dict of str to str
+        Source of each nominal value.
+    noise_floor : dict of str to float
+        Channel -> standard deviation of the sensor's own noise [SI unit of
+        the channel]; synthetic records use it where it exceeds the relative
+        noise (a channel that does not move still reads noise).
+    reference_level : dict of str to float
+        Channel -> typical standard deviation of the channel when it moves
+        [SI unit of the channel].  Residuals and NRMSE are normalised by the
+        larger of the measured standard deviation and this level, so that a
+        channel that reads little more than its own noise in some record (a
+        powertrain accelerometer where the engine hardly moves) weighs no more
+        than the others.
     """
 
     name: str
@@ -83,6 +113,8 @@ class Scenario:
     notes: str = ""
     sample_rate: float = 200.0
     sources: dict = field(default_factory=dict)
+    noise_floor: dict = field(default_factory=dict)
+    reference_level: dict = field(default_factory=dict)
 
     def __post_init__(self):
         if ("none", "model") not in self.candidates:
@@ -103,10 +135,84 @@ class Scenario:
         for name in model.inputs:
             if name not in [n for n, _u in self.inputs.values()]:
                 raise ValueError(f"scenario {self.name!r}: model input {name!r} has no channel")
+        for channel in self.outputs:
+            self.output_spec(channel, model)
 
     def model(self):
         """Return a fresh model from the factory."""
         return self.factory()
+
+    def output_spec(self, channel, model):
+        """Return the output specification of ``channel`` that ``model`` can evaluate.
+
+        Parameters
+        ----------
+        channel : str
+            An output channel.
+        model : nvhlib.model.Model
+            The scenario's model, possibly with effects added.
+
+        Returns
+        -------
+        str
+            The first alternative that names a body, connection or input of ``model``.
+
+        Raises
+        ------
+        ValueError
+            If no alternative names a body or connection of the model.
+        """
+        spec = self.outputs[channel][0]
+        options = (spec,) if isinstance(spec, str) else tuple(spec)
+        for option in options:
+            if _evaluable(option, model):
+                return option
+        raise ValueError(
+            f"scenario {self.name!r}: output channel {channel!r} ({', '.join(options)}) names "
+            f"nothing in model {model.name!r} (bodies {list(model.bodies)})"
+        )
+
+    def without(self, *channels):
+        """Return the scenario as if some output channels had not been measured.
+
+        What a diagnosis can find depends on the sensors: this answers "would
+        I have found it without that sensor?" on the same record.
+
+        Parameters
+        ----------
+        *channels : str
+            Output channels to drop.
+
+        Returns
+        -------
+        Scenario
+            A copy named ``"<name> without <channels>"``.
+
+        Raises
+        ------
+        ValueError
+            For an unknown channel, or if no output would be left.
+
+        Examples
+        --------
+        >>> sc = get_scenario("tipin_shuffle").without("a_pt")
+        >>> sc.name, list(sc.outputs)
+        ('tipin_shuffle without a_pt', ['n_e', 'n_w', 'a_x'])
+        """
+        unknown = [c for c in channels if c not in self.outputs]
+        if unknown:
+            raise ValueError(
+                f"scenario {self.name!r}: no output channels {unknown} (have {list(self.outputs)})"
+            )
+        outputs = {c: v for c, v in self.outputs.items() if c not in channels}
+        if not outputs:
+            raise ValueError(f"scenario {self.name!r}: dropping {list(channels)} leaves no output")
+        return replace(
+            self,
+            name=f"{self.name} without {', '.join(channels)}",
+            outputs=outputs,
+            speed=self.speed if self.speed and self.speed[0] in outputs else None,
+        )
 
     def expected(self):
         """Channels and SI units, in the form :func:`nvhlib.measurement.load_measurement` checks."""
@@ -127,7 +233,15 @@ class Scenario:
                 {"channel": c, "model_input": n, "unit": u} for c, (n, u) in self.inputs.items()
             ],
             "outputs": [
-                {"channel": c, "model_output": s, "scale": f, "unit": u}
+                {
+                    "channel": c,
+                    "model_output": self.output_spec(c, m),
+                    "alternatives": [s] if isinstance(s, str) else list(s),
+                    "scale": f,
+                    "unit": u,
+                    "noise_floor": self.noise_floor.get(c, 0.0),
+                    "reference_level": self.reference_level.get(c, 0.0),
+                }
                 for c, (s, f, u) in self.outputs.items()
             ],
             "free_parameters": [
@@ -172,6 +286,18 @@ def get_scenario(name):
     if name not in SCENARIOS:
         raise ValueError(f"unknown scenario {name!r} (known: {', '.join(sorted(SCENARIOS))})")
     return SCENARIOS[name]
+
+
+def _evaluable(spec, model):
+    """Whether ``spec`` names a body, connection or input that ``model`` has."""
+    if spec == GROUND:
+        return True
+    kind, _, target = spec.rpartition(":")
+    if kind in ("force", "deformation"):
+        return target in model.elements
+    if kind == "input":
+        return target in model.inputs
+    return target.partition(".")[0] in model.bodies
 
 
 # -- the book's scenarios ------------------------------------------------------
@@ -292,6 +418,20 @@ def _nominal(name):
     return {k: p.value for k, p in load_parameters(f"scenario_{name}").parameters.items()}
 
 
+def _sensor(name, channel, key):
+    """A sensor value of a scenario, from the ``sensors`` object of its parameter file."""
+    import json
+
+    from .parameters import data_dir
+
+    path = data_dir() / "parameters" / f"scenario_{name}.json"
+    sensors = json.loads(path.read_text(encoding="utf-8")).get("sensors", {})
+    try:
+        return float(sensors[channel][key])
+    except (KeyError, TypeError, ValueError):
+        raise ValueError(f"{path}: sensors.{channel}.{key} is missing or not a number") from None
+
+
 def _sources(name):
     """Source of every nominal value of a scenario."""
     return {k: p.source for k, p in load_parameters(f"scenario_{name}").parameters.items()}
@@ -311,8 +451,16 @@ register_scenario(
         inputs={"T_e": ("T_e", "N*m")},
         outputs={
             "n_e": ("velocity:engine", 1.0, "rad/s"),
-            "a_x": ("acceleration:vehicle", 0.3, "m/s^2"),
+            "n_w": (("velocity:wheel", "velocity:vehicle"), 1.0, "rad/s"),
+            "a_x": ("acceleration:vehicle", _sensor("tipin_shuffle", "a_x", "scale"), "m/s^2"),
+            "a_pt": (
+                ("acceleration:housing", GROUND),
+                _sensor("tipin_shuffle", "a_pt", "scale"),
+                "m/s^2",
+            ),
         },
+        noise_floor={"a_pt": _sensor("tipin_shuffle", "a_pt", "noise_floor")},
+        reference_level={"a_pt": _sensor("tipin_shuffle", "a_pt", "reference_level")},
         free=[
             FreeParameter(
                 "k_c",
@@ -361,7 +509,10 @@ register_scenario(
         "and "
         "vehicle (the first, shuffle, mode is what matters, their ch. 7); tyre, engine block "
         "and lash removed so that they can be found. Wheel-referred vehicle inertia m r^2 with "
-        "m = 1500 kg, r = 0.3 m; the output a_x = r * vehicle angular acceleration.",
+        "m = 1500 kg, r = 0.3 m; the output a_x = r * vehicle angular acceleration. Measured: "
+        "engine speed, wheel speed (ABS), seat-rail acceleration and a powertrain accelerometer "
+        "(which the grounded engine keeps still); see the 'sensors' object of "
+        "data/parameters/scenario_tipin_shuffle.json.",
     )
 )
 

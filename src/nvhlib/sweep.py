@@ -235,9 +235,16 @@ def _run_chunk(func, start, chunk):
             out.append(func(point))
         except Exception as exc:
             raise SweepError(
-                f"sweep point {start + offset} ({point!r}) failed: {type(exc).__name__}: {exc}"
+                f"sweep point {start + offset} ({_short(point)}) failed: "
+                f"{type(exc).__name__}: {exc}"
             ) from exc
     return out
+
+
+def _short(point, limit=300):
+    """The point's repr, cut to ``limit`` characters (a point may hold a whole record)."""
+    text = repr(point)
+    return text if len(text) <= limit else text[:limit] + f"... ({len(text)} characters)"
 
 
 def _run_serial(func, points, progress, desc):

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .calibration import build_problem
+from .calibration import build_problem, rigid_velocity
 from .effects.library import get_effect
 from .measurement import Measurement, save_measurement
 
@@ -106,7 +106,9 @@ def make_record(
         Record length [s].
     noise : float
         Standard deviation of the white noise on each output, relative to the
-        standard deviation of the noise-free output [1].
+        standard deviation of the noise-free output [1]; where the scenario's
+        ``noise_floor`` of a channel is larger, that is used instead (0 gives
+        noise-free records).
     perturb : float
         Largest relative perturbation of the free parameters from nominal [1].
     seed : int
@@ -137,20 +139,24 @@ def make_record(
     time = np.arange(int(round(duration * fs))) / fs
     excitation = scenario.excitation(time, rng)
     values, truth = true_values(scenario, list(hidden), perturb, rng, effect_spread)
-    outputs = {ch: np.zeros_like(time) for ch in scenario.outputs}
-    if scenario.speed is not None:
-        outputs[scenario.speed[0]] += scenario.operating_speed
     units = {"time": "s"}
     units.update({ch: u for ch, (_n, u) in scenario.inputs.items()})
     units.update({ch: u for ch, (_s, _f, u) in scenario.outputs.items()})
-    draft = Measurement(time, excitation, outputs, units, scenario=scenario.name)
+    zeros = {ch: np.zeros_like(time) for ch in scenario.outputs}
+    draft = Measurement(time, excitation, zeros, units, scenario=scenario.name)
     problem = build_problem(scenario, draft, effects=list(hidden), values=values)
+    # the record starts in steady state at the operating speed: the draft's
+    # velocity channels carry it, and the simulation adds the deviations
+    for ch, level in _operating_outputs(scenario, problem.model, values).items():
+        draft.outputs[ch] = draft.outputs[ch] + level
     clean = problem.simulate(values, substeps=substeps)
     noisy = {}
     for ch in scenario.outputs:
         y = clean[ch]
-        sd = np.std(y - y[0]) if scenario.speed and ch == scenario.speed[0] else np.std(y)
-        noisy[ch] = y + noise * sd * rng.standard_normal(time.size)
+        sd = noise * np.std(y)
+        if noise > 0:  # a real sensor reads its own noise even where nothing moves
+            sd = max(sd, scenario.noise_floor.get(ch, 0.0))
+        noisy[ch] = y + sd * rng.standard_normal(time.size)
     how = {
         "generator": "nvhlib.synthetic.make_record",
         "seed": seed,
@@ -239,3 +245,19 @@ def load_book_record(stem, folder=None):
     raw = load_measurement(path)
     scenario = get_scenario(raw.scenario)
     return scenario, load_measurement(path, expected=scenario.expected())
+
+
+def _operating_outputs(scenario, model, values):
+    """Velocity channels at the operating point: rigid-body rotation at the operating speed."""
+    from .linear import LinearSystem
+
+    if scenario.speed is None:
+        return {}
+    v0 = rigid_velocity(model, values, scenario.speed[1], scenario.operating_speed)
+    lin = LinearSystem(model, values)
+    out = {}
+    for ch, (_s, scale, _u) in scenario.outputs.items():
+        spec = scenario.output_spec(ch, model)
+        if spec.startswith("velocity:"):
+            out[ch] = float(scale * (lin.output_map([spec]).Yv @ v0)[0])
+    return out

@@ -24,8 +24,14 @@ is then one matrix-vector product per sub-step, with the modes
 inputs interpolated linearly to the middle of the sub-step.  Stiff modes (a
 stuck clutch, a stiff contact) cost nothing extra and cannot go unstable.
 Switching instants are resolved to one sub-step: the error this leaves is
-first order in the sub-step ``h``; :func:`simulate` takes ``substeps`` per
-sample to control it (the synthetic records are made with four times more
+first order in the sub-step ``h``.  Dry friction switches at every reversal
+of its relative speed (hundreds of times on a random road), so for it the
+switch is located inside the sub-step, by linear interpolation of the
+relative speed (slip to stick) or of the holding force (stick to slip) to
+1/16 of a sub-step, and a reversal through zero speed slips straight the
+other way; on the quarter car this cuts the difference between 4 and 16
+sub-steps per sample from 10 % to 0.5 % NRMSE.  :func:`simulate` takes
+``substeps`` per sample to control the rest (the synthetic records are made with four times more
 sub-steps than the fits use, so the fits never see their own discretisation).
 The Hooke joint's kinematic twist is a known function of the rotation and is
 applied explicitly at the mid-point of each sub-step.
@@ -49,7 +55,14 @@ from ..nonlinear.elements import Lash
 from ..response import discretise, forced_response
 from .elements import CoulombFriction, HookeJoint, ProgressiveSpring, StickSlipClutch
 
-__all__ = ["Simulation", "simulate", "nonlinear_elements", "lever", "single_thread_blas"]
+__all__ = [
+    "Simulation",
+    "simulate",
+    "nonlinear_elements",
+    "lever",
+    "element_lever",
+    "single_thread_blas",
+]
 
 _NONLINEAR = (Lash, ProgressiveSpring, CoulombFriction, StickSlipClutch, HookeJoint)
 
@@ -260,7 +273,36 @@ def _finish(model, lin, time, u, q, qd, qdd, outputs, twists, modes):
     return Simulation(time, {name: y[i] for i, name in enumerate(outputs)}, twists, modes)
 
 
-def _element_lever(model, lin, e):
+def element_lever(model, lin, e):
+    """Numeric lever of a nonlinear element, its extra lever terms included.
+
+    Parameters
+    ----------
+    model : nvhlib.model.Model
+        The model that holds ``e``.
+    lin : nvhlib.linear.LinearSystem
+        The evaluated linear part of ``model``.
+    e : nvhlib.model.Element
+        One of :func:`nonlinear_elements`; an ``extra_lever`` attribute
+        (port -> coefficient) adds those ports' rotations to its deformation.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        ``d(deformation)/dq`` in independent coordinates.
+
+    Examples
+    --------
+    >>> from nvhlib.effects import get_effect
+    >>> from nvhlib.linear import LinearSystem
+    >>> from nvhlib.scenarios import get_scenario
+    >>> sc = get_scenario("tipin_shuffle")
+    >>> m, free, _ = get_effect("gear_lash").apply(sc.model(), "driveshaft")
+    >>> values = {**sc.values, **{p.name: p.nominal for p in free}}
+    >>> lin = LinearSystem(m, values)
+    >>> lin.dof_names, element_lever(m, lin, nonlinear_elements(m)[0]).tolist()
+    (['engine.theta', 'gearbox.theta', 'vehicle.theta'], [0.0, 0.125, -1.0])
+    """
     G = lever(model, lin, e.a, e.b)
     for port, coeff in getattr(e, "extra_lever", {}).items():
         G = G + float(sp.sympify(coeff, strict=True).subs(_subs(lin.parameters))) * lever(
@@ -434,7 +476,7 @@ class _Piecewise:
         self.A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ lin.K, -Minv @ lin.C]])
         self.B = np.vstack([self.E, Minv @ (B0 - lin.C @ self.E)])
         self.elements = elements
-        self.G = np.array([_element_lever(model, lin, e) for e in elements]).reshape(-1, n)
+        self.G = np.array([element_lever(model, lin, e) for e in elements]).reshape(-1, n)
         self.Ga = np.array([lever(model, lin, e.a, None) for e in elements]).reshape(-1, n)
         self.v0 = np.zeros(n) if operating_velocity is None else np.asarray(operating_velocity)
         self.F = np.vstack([np.zeros((n, len(elements))), -Minv @ self.G.T])
@@ -462,6 +504,18 @@ class _Piecewise:
         entry = self._cache.get(key)
         if entry is not None:
             return entry
+        Ad, Bu, Bf, const = self._discrete(key, laws, h)
+        Ubar = Bu @ U + (Bf @ const)[:, None]
+        entry = (Ad, Ubar, [Bf[:, i].copy() for i in range(len(laws))])
+        self._cache[key] = entry
+        return entry
+
+    def _discrete(self, key, laws, step):
+        """Exact (zero-order hold) discretisation of one mode over ``step`` [s], cached."""
+        ckey = ("discrete", key, round(step, 15))
+        entry = self._cache.get(ckey)
+        if entry is not None:
+            return entry
         n = self.n
         A, B = self.A.copy(), self.B.copy()
         const = np.zeros(len(laws))
@@ -476,12 +530,61 @@ class _Piecewise:
                 B[n:] -= c * np.outer(col, g @ self.E)
             if gu is not None:
                 B[n:] -= np.outer(col, gu)
-        Ad, Bd, _ = discretise(A, np.hstack([B, self.F]), h, "zoh")
-        Bu, Bf = Bd[:, : self.m], Bd[:, self.m :]
-        Ubar = Bu @ U + (Bf @ const)[:, None]
-        entry = (Ad, Ubar, [Bf[:, i].copy() for i in range(len(laws))])
-        self._cache[key] = entry
+        Ad, Bd, _ = discretise(A, np.hstack([B, self.F]), step, "zoh")
+        entry = (Ad, Bd[:, : self.m], Bd[:, self.m :], const)
+        self._cache[ckey] = entry
         return entry
+
+    def _locate(self, laws, friction, modes, key, x, x_new, r, r_end, h, u_mid):
+        """Split a sub-step at a friction element's stick/slip change.
+
+        Deciding stick and slip only at sub-step starts puts every change up to
+        one sub-step late, an O(h) error that piles up over the many velocity
+        reversals of a random road.  The change is located by linear
+        interpolation of the relative speed (slip -> stick) or of the holding
+        force (stick -> slip) over the sub-step, to 1/16 of it, and the
+        sub-step is redone in two parts.  Returns the end state and the modes.
+        """
+        ne = len(laws)
+        best = None
+        for i in friction:
+            law, mode = laws[i], modes[i]
+            d0, d1 = r[ne + i], r_end[ne + i]
+            if mode != 0 and mode * d0 > 0 >= mode * d1:
+                alpha, new = d0 / (d0 - d1), 0
+            elif mode == 0 and abs(law.cs * d1) > law.T >= abs(law.cs * d0):
+                f0, f1 = abs(law.cs * d0), abs(law.cs * d1)
+                alpha, new = (law.T - f0) / (f1 - f0), (1 if d1 > 0 else -1)
+            else:
+                continue
+            if best is None or alpha < best[0]:
+                best = (alpha, i, new)
+        if best is None:
+            return x_new, modes
+        alpha, i, new = best
+        frac = min(max(round(alpha * 16), 1), 15) / 16
+        Ad, Bu, Bf, const = self._discrete(key, laws, frac * h)
+        x_mid = Ad @ x + Bu @ u_mid + Bf @ const
+        old = modes[i]
+        modes = list(modes)
+        modes[i] = new
+        x_end = self._advance(laws, modes, x_mid, (1 - frac) * h, u_mid)
+        # the input-rate part of the relative speed at the end of the sub-step
+        rate_u = r_end[ne + i] - self._rates(x_new, i)
+        if new == 0 and abs(laws[i].cs * (self._rates(x_end, i) + rate_u)) > laws[i].T:
+            # the speed reverses through zero without sticking: slip the other way
+            modes[i] = -old
+            x_end = self._advance(laws, modes, x_mid, (1 - frac) * h, u_mid)
+        return x_end, modes
+
+    def _advance(self, laws, modes, x, step, u_mid):
+        Ad, Bu, Bf, const = self._discrete(tuple(modes), laws, step)
+        return Ad @ x + Bu @ u_mid + Bf @ const
+
+    def _rates(self, x, i):
+        """Relative speed of element ``i`` in state ``x``, without the input-rate part."""
+        n = self.n
+        return float(self.G[i] @ x[n:])
 
     def run(self, time, u, outputs, substeps):
         N = time.size
@@ -502,6 +605,13 @@ class _Piecewise:
         hooke = [i for i, law in enumerate(laws) if law.explicit]
         switch = [i for i, law in enumerate(laws) if law.switching]
         stateful = [i for i, law in enumerate(laws) if law.stateful]
+        # sub-step location of stick/slip changes (not combined with the
+        # explicit Hooke and stateful clutch terms, which assume whole sub-steps)
+        friction = (
+            [i for i, law in enumerate(laws) if isinstance(law, _CoulombLaw)]
+            if not hooke and not stateful
+            else []
+        )
         GaX = np.hstack([Ga, np.zeros_like(Ga)])
         GaZ = np.hstack([np.zeros_like(Ga), Ga])
         w0 = Ga @ v0
@@ -543,6 +653,14 @@ class _Piecewise:
                 om = GaZ[i] @ x + GaEU[i, j] + w0[i]
                 th = GaX[i] @ x + (om - w0[i]) * 0.5 * h + w0[i] * t_mid[j]
                 x_new += Bf[i] * laws[i].force(th, om)
+            if friction:
+                r_end = (GX @ x_new).tolist()
+                if has_rate:
+                    for i in range(ne):
+                        r_end[ne + i] += GEu[i, min(j + 1, total - 1)]
+                x_new, modes = self._locate(
+                    laws, friction, modes, key, x, x_new, r, r_end, h, U[:, j]
+                )
             x = x_new
         q, z = X[:n], X[n:]
         u_model = u[: len(self.lin.inputs)]
