@@ -33,14 +33,7 @@ LADDER_HIDDEN = [("engine_mount_compliance", "T_e"), ("gear_lash", "driveshaft")
 #: Known failures of the ranking (strict: a case that starts passing is reported).
 KNOWN = {}
 #: Known failures of the parameter recovery (the effect is ranked first and claimed).
-KNOWN_PARAMETERS = {
-    ("clutch_stickslip", "nonlinear_stiffness"): "seed 7, 4 s: ranked first and claimed (gain "
-    "80 %), but the knee comes out 16 % high and the stiffness ratio 19 % low: the record "
-    "leaves a flat valley in which k_d, the knee and the ratio trade off (training cost 0.5686 "
-    "there, 0.5690 at the local optimum next to the truth, 0.608 at the true values) and the "
-    "reported sigmas are 1-2 %; over seeds 7-14 the knee and ratio are within 15 % in 5 of 8 "
-    "records (seed 11: +19 %/-23 %, seed 13: knee +121 %)",
-}
+KNOWN_PARAMETERS = {}
 HIDDEN = [(n, c) for n, sc in SCENARIOS.items() for c in sc.candidates if c[0] != "none"]
 CASES = [
     pytest.param(n, c, marks=pytest.mark.xfail(strict=True, reason=KNOWN[(n, c[0])]))

@@ -28,9 +28,12 @@ first order in the sub-step ``h``.  Dry friction switches at every reversal
 of its relative speed (hundreds of times on a random road), so for it the
 switch is located inside the sub-step, by linear interpolation of the
 relative speed (slip to stick) or of the holding force (stick to slip) to
-1/16 of a sub-step, and a reversal through zero speed slips straight the
+1/64 of a sub-step, and a reversal through zero speed slips straight the
 other way; on the quarter car this cuts the difference between 4 and 16
-sub-steps per sample from 10 % to 0.5 % NRMSE.  :func:`simulate` takes
+sub-steps per sample from 10 % to 0.5 % NRMSE.  The knee crossings of a
+progressive spring are located the same way: decided at sub-step starts
+they made the training cost a staircase in the knee, and the fits stopped
+on its steps.  :func:`simulate` takes
 ``substeps`` per sample to control the rest (the synthetic records are made with four times more
 sub-steps than the fits use, so the fits never see their own discretisation).
 The Hooke joint's kinematic twist is a known function of the rotation and is
@@ -447,6 +450,24 @@ class _HookeLaw(_Law):
         )
 
 
+#: Resolution of a located switch, in parts of a sub-step.
+_SPLIT = 64
+
+
+def _knee_crossing(knee, mode, d0, d1):
+    """Where in a sub-step a progressive spring's deflection crosses its knee.
+
+    Returns ``(fraction, new mode)``, or ``None`` if the mode does not change.
+    """
+    new = 1 if d1 > knee else (-1 if d1 < -knee else 0)
+    if new == mode or d1 == d0:
+        return None
+    if mode != 0:
+        new = 0
+    bound = knee * (mode if mode != 0 else new)
+    return (bound - d0) / (d1 - d0), new
+
+
 def _subs(values):
     return {sp.Symbol(k, real=True): v for k, v in values.items()}
 
@@ -536,19 +557,25 @@ class _Piecewise:
         return entry
 
     def _locate(self, laws, friction, modes, key, x, x_new, r, r_end, h, u_mid):
-        """Split a sub-step at a friction element's stick/slip change.
+        """Split a sub-step at a stick/slip change or a knee crossing.
 
         Deciding stick and slip only at sub-step starts puts every change up to
         one sub-step late, an O(h) error that piles up over the many velocity
         reversals of a random road.  The change is located by linear
-        interpolation of the relative speed (slip -> stick) or of the holding
-        force (stick -> slip) over the sub-step, to 1/16 of it, and the
-        sub-step is redone in two parts.  Returns the end state and the modes.
+        interpolation of the relative speed (slip -> stick), of the holding
+        force (stick -> slip) or of the deflection (a progressive spring's
+        knee) over the sub-step, to 1/64 of it, and the sub-step is redone in
+        two parts.  Returns the end state and the modes.
         """
         ne = len(laws)
         best = None
         for i in friction:
             law, mode = laws[i], modes[i]
+            if isinstance(law, _ProgressiveLaw):
+                found = _knee_crossing(law.p["knee"], mode, r[i], r_end[i])
+                if found is not None and (best is None or found[0] < best[0]):
+                    best = (found[0], i, found[1])
+                continue
             d0, d1 = r[ne + i], r_end[ne + i]
             if mode != 0 and mode * d0 > 0 >= mode * d1:
                 alpha, new = d0 / (d0 - d1), 0
@@ -562,7 +589,7 @@ class _Piecewise:
         if best is None:
             return x_new, modes
         alpha, i, new = best
-        frac = min(max(round(alpha * 16), 1), 15) / 16
+        frac = min(max(round(alpha * _SPLIT), 1), _SPLIT - 1) / _SPLIT
         Ad, Bu, Bf, const = self._discrete(key, laws, frac * h)
         x_mid = Ad @ x + Bu @ u_mid + Bf @ const
         old = modes[i]
@@ -571,7 +598,12 @@ class _Piecewise:
         x_end = self._advance(laws, modes, x_mid, (1 - frac) * h, u_mid)
         # the input-rate part of the relative speed at the end of the sub-step
         rate_u = r_end[ne + i] - self._rates(x_new, i)
-        if new == 0 and abs(laws[i].cs * (self._rates(x_end, i) + rate_u)) > laws[i].T:
+        friction_law = isinstance(laws[i], _CoulombLaw)
+        if (
+            friction_law
+            and new == 0
+            and abs(laws[i].cs * (self._rates(x_end, i) + rate_u)) > laws[i].T
+        ):
             # the speed reverses through zero without sticking: slip the other way
             modes[i] = -old
             x_end = self._advance(laws, modes, x_mid, (1 - frac) * h, u_mid)
@@ -608,7 +640,7 @@ class _Piecewise:
         # sub-step location of stick/slip changes (not combined with the
         # explicit Hooke and stateful clutch terms, which assume whole sub-steps)
         friction = (
-            [i for i, law in enumerate(laws) if isinstance(law, _CoulombLaw)]
+            [i for i, law in enumerate(laws) if isinstance(law, (_CoulombLaw, _ProgressiveLaw))]
             if not hooke and not stateful
             else []
         )
