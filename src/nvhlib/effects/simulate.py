@@ -556,7 +556,7 @@ class _Piecewise:
         self._cache[ckey] = entry
         return entry
 
-    def _locate(self, laws, friction, modes, key, x, x_new, r, r_end, h, u_mid):
+    def _locate(self, laws, located, modes, key, x, x_new, r, r_end, h, u_mid):
         """Split a sub-step at a stick/slip change or a knee crossing.
 
         Deciding stick and slip only at sub-step starts puts every change up to
@@ -569,7 +569,7 @@ class _Piecewise:
         """
         ne = len(laws)
         best = None
-        for i in friction:
+        for i in located:
             law, mode = laws[i], modes[i]
             if isinstance(law, _ProgressiveLaw):
                 found = _knee_crossing(law.p["knee"], mode, r[i], r_end[i])
@@ -637,9 +637,10 @@ class _Piecewise:
         hooke = [i for i, law in enumerate(laws) if law.explicit]
         switch = [i for i, law in enumerate(laws) if law.switching]
         stateful = [i for i, law in enumerate(laws) if law.stateful]
-        # sub-step location of stick/slip changes (not combined with the
-        # explicit Hooke and stateful clutch terms, which assume whole sub-steps)
-        friction = (
+        # elements whose switches are located inside the sub-step (stick/slip,
+        # knee crossings); not combined with the explicit Hooke and stateful
+        # clutch terms, which assume whole sub-steps
+        located = (
             [i for i, law in enumerate(laws) if isinstance(law, (_CoulombLaw, _ProgressiveLaw))]
             if not hooke and not stateful
             else []
@@ -685,13 +686,13 @@ class _Piecewise:
                 om = GaZ[i] @ x + GaEU[i, j] + w0[i]
                 th = GaX[i] @ x + (om - w0[i]) * 0.5 * h + w0[i] * t_mid[j]
                 x_new += Bf[i] * laws[i].force(th, om)
-            if friction:
+            if located:
                 r_end = (GX @ x_new).tolist()
                 if has_rate:
                     for i in range(ne):
                         r_end[ne + i] += GEu[i, min(j + 1, total - 1)]
                 x_new, modes = self._locate(
-                    laws, friction, modes, key, x, x_new, r, r_end, h, U[:, j]
+                    laws, located, modes, key, x, x_new, r, r_end, h, U[:, j]
                 )
             x = x_new
         q, z = X[:n], X[n:]
