@@ -30,24 +30,7 @@ from nvhlib.synthetic import make_record
 DURATION = {"tipin_shuffle": 4.0, "clutch_stickslip": 4.0, "quarter_car": 5.0}
 LADDER_HIDDEN = [("engine_mount_compliance", "T_e"), ("gear_lash", "driveshaft")]
 
-#: Known failures of the ranking (strict: a case that starts passing is reported).
-KNOWN = {}
-#: Known failures of the parameter recovery (the effect is ranked first and claimed).
-KNOWN_PARAMETERS = {}
 HIDDEN = [(n, c) for n, sc in SCENARIOS.items() for c in sc.candidates if c[0] != "none"]
-CASES = [
-    pytest.param(n, c, marks=pytest.mark.xfail(strict=True, reason=KNOWN[(n, c[0])]))
-    if (n, c[0]) in KNOWN
-    else (n, c)
-    for n, c in HIDDEN
-]
-PARAMETER_CASES = [
-    pytest.param(n, c, marks=pytest.mark.xfail(strict=True, reason=KNOWN_PARAMETERS[(n, c[0])]))
-    if (n, c[0]) in KNOWN_PARAMETERS
-    else (n, c)
-    for n, c in HIDDEN
-    if (n, c[0]) not in KNOWN
-]
 IDS = [f"{n}-{c[0]}" for n, c in HIDDEN]
 
 
@@ -103,18 +86,14 @@ def batch():
     return _Cases()
 
 
-@pytest.mark.parametrize(("name", "hidden"), CASES, ids=IDS)
+@pytest.mark.parametrize(("name", "hidden"), HIDDEN, ids=IDS)
 def test_hidden_effect_ranked_first_and_claimed(batch, name, hidden):
     _rec, d = batch[(name, hidden[0])]
     assert (d.best.effect, d.best.site) == hidden, str(d)
     assert d.verdict == [hidden[0]], str(d)
 
 
-@pytest.mark.parametrize(
-    ("name", "hidden"),
-    PARAMETER_CASES,
-    ids=[f"{n}-{c[0]}" for n, c in HIDDEN if (n, c[0]) not in KNOWN],
-)
+@pytest.mark.parametrize(("name", "hidden"), HIDDEN, ids=IDS)
 def test_hidden_effect_parameters_recovered(batch, name, hidden):
     sc = get_scenario(name)
     rec, d = batch[(name, hidden[0])]

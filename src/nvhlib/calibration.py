@@ -273,7 +273,7 @@ def operating_velocity(problem, values):
     return rigid_velocity(problem.model, values, sc.speed[1], speed)
 
 
-def rigid_velocity(model, values, dof, speed):
+def rigid_velocity(model, values, dof, speed, lin=None):
     """Velocity of every coordinate in rigid-body rotation at a given speed [rad/s].
 
     Parameters
@@ -286,6 +286,8 @@ def rigid_velocity(model, values, dof, speed):
         Body (or ``body.dof``) whose speed is given.
     speed : float
         Its speed [rad/s].
+    lin : nvhlib.linear.LinearSystem, optional
+        ``model`` evaluated at ``values``, if the caller has it already.
 
     Returns
     -------
@@ -305,7 +307,7 @@ def rigid_velocity(model, values, dof, speed):
     from .effects.simulate import element_lever, nonlinear_elements
     from .linear import LinearSystem
 
-    lin = LinearSystem(model, values)
+    lin = LinearSystem(model, values) if lin is None else lin
     # the nonlinear elements that carry a stiffness (lash, hardening spring,
     # clutch) tie their ports together in steady rotation too
     K = np.array(lin.K, dtype=float)

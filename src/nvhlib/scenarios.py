@@ -21,6 +21,7 @@ the source of each are in ``data/parameters/scenario_<name>.json``.
 
 import math
 from dataclasses import dataclass, field, replace
+from functools import cache
 
 import numpy as np
 
@@ -420,16 +421,22 @@ def _nominal(name):
 
 def _sensor(name, channel, key):
     """A sensor value of a scenario, from the ``sensors`` object of its parameter file."""
+    path, sensors = _sensors(name)
+    try:
+        return float(sensors[channel][key])
+    except (KeyError, TypeError, ValueError):
+        raise ValueError(f"{path}: sensors.{channel}.{key} is missing or not a number") from None
+
+
+@cache
+def _sensors(name):
+    """Path and ``sensors`` object of ``data/parameters/scenario_<name>.json`` (read once)."""
     import json
 
     from .parameters import data_dir
 
     path = data_dir() / "parameters" / f"scenario_{name}.json"
-    sensors = json.loads(path.read_text(encoding="utf-8")).get("sensors", {})
-    try:
-        return float(sensors[channel][key])
-    except (KeyError, TypeError, ValueError):
-        raise ValueError(f"{path}: sensors.{channel}.{key} is missing or not a number") from None
+    return path, json.loads(path.read_text(encoding="utf-8")).get("sensors", {})
 
 
 def _sources(name):

@@ -253,8 +253,8 @@ def _operating_outputs(scenario, model, values):
 
     if scenario.speed is None:
         return {}
-    v0 = rigid_velocity(model, values, scenario.speed[1], scenario.operating_speed)
     lin = LinearSystem(model, values)
+    v0 = rigid_velocity(model, values, scenario.speed[1], scenario.operating_speed, lin=lin)
     out = {}
     for ch, (_s, scale, _u) in scenario.outputs.items():
         spec = scenario.output_spec(ch, model)
