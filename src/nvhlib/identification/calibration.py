@@ -9,11 +9,15 @@ minimises the sum of squares with ``scipy.optimize.least_squares``
 (trust-region reflective, bounds, finite-difference Jacobian) in the
 logarithms of the parameters, so that a factor of two up or down costs the
 same.  It stops when a step changes the log-parameters by less than
-``xtol = 1e-4`` (0.01 % of each value) or the cost by less than
-``ftol = 1e-6`` relative: far below the statistical uncertainty of the
-estimates (0.2 % and more for the book's records), and about four times
-fewer simulations than tolerances of 1e-6 and 1e-8, which move the
-estimates of a lash fit by 0.3 % at most.
+``xtol = 1e-3`` (0.1 % of each value) or the cost by less than
+``ftol = 1e-4`` relative: below the statistical uncertainty of the
+estimates (0.2 % and more for the book's records; their errors against the
+truth are 1-8 % at 2 % noise), and a 0.01 % change of the cost moves the BIC
+by :math:`N \\cdot 10^{-4}` (0.1-0.3 for the book's records) against the margin
+of 10 a claim needs.  Tolerances of 1e-4 and 1e-6 cost twice the simulations
+and move the claimed candidates' estimates on the ladder record of the tests
+by 0.3 % at most (an unclaimed candidate whose cost is flat in a parameter
+moves more: the flatness is what its identifiability flag reports).
 
 Uncertainty.  With :math:`J` the Jacobian of the residual with respect to
 :math:`\\log p` at the optimum and :math:`s^2 = \\lVert r\\rVert^2/(N - n_p)`,
@@ -170,8 +174,9 @@ def calibrate(problem, start=None, max_nfev=None, progress=False):
         diff_step=1e-3,
         x_scale=1.0,
         max_nfev=max_nfev or 40 * (len(names) + 1),
-        xtol=1e-4,
-        ftol=1e-6,
+        # tolerances: see the module docstring
+        xtol=1e-3,
+        ftol=1e-4,
     )
     sig, identifiable, warnings = identifiability(res.jac, res.cost, free, res.x)
     if failed:

@@ -107,7 +107,7 @@ class Problem:
                 off[ch] = float(np.mean(self.measurement.outputs[ch][:n0]))
         return off
 
-    def simulate(self, parameters=None, substeps=4):
+    def simulate(self, parameters=None, substeps=4, samples=None):
         """Simulate the outputs, as measured channels (operating point added back).
 
         Parameters
@@ -116,23 +116,29 @@ class Problem:
             Values of the model symbols [SI] (default :attr:`values`).
         substeps : int
             Grid steps per sample interval of the nonlinear simulator.
+        samples : int, optional
+            Simulate only the record's first ``samples`` samples (default all).
+            The simulation is causal, so they are the same as those of the
+            whole record's: a calibration scores its training window without
+            simulating the held-out part.
 
         Returns
         -------
         ProblemSimulation
-            The channels at the record's sample times, and the twist of every
-            connection and element.
+            The channels at the record's (first ``samples``) sample times, and
+            the twist of every connection and element.
         """
         values = self.values if parameters is None else parameters
         sc = self.scenario
         specs = [sc.output_spec(ch, self.model) for ch in sc.outputs]
-        time = self.measurement.time
+        n = len(self.measurement.time) if samples is None else max(2, int(samples))
+        time = self.measurement.time[:n]
         relative = self.start == "first_sample"
         sim = simulate_record(
             self.model,
             values,
             time,
-            self.inputs(),
+            {name: sig[:n] for name, sig in self.inputs().items()},
             [spec for spec in specs if spec != GROUND],
             reference_velocity=operating_velocity(self, values) if relative else None,
             substeps=substeps,
@@ -185,7 +191,9 @@ class Problem:
             The residuals of every channel, one after the other [1].
         """
         window = self.train if window is None else window
-        y = self.simulate(parameters)
+        # the simulation is causal: samples after the window are not needed
+        stop = np.arange(len(self.measurement.time))[window].max(initial=0) + 1
+        y = self.simulate(parameters, samples=stop)
         parts = []
         for ch in self.scenario.outputs:
             meas = self.measurement.outputs[ch]
