@@ -59,6 +59,14 @@ __all__ = [
     "rigid_velocity",
 ]
 
+#: Termination of the local search (see the module docstring): a step of the
+#: unit-free log-parameters below XTOL relative, or a relative fall of the cost
+#: below FTOL.
+XTOL, FTOL = 1e-3, 1e-4
+#: Finite-difference step of the Jacobian in the unit-free log-parameters
+#: (``least_squares``' ``diff_step``: relative to max(1, |x|)).
+DIFF_STEP = 1e-3
+
 
 @dataclass
 class CalibrationResult:
@@ -142,16 +150,21 @@ def calibrate(problem, start=None, max_nfev=None, progress=False):
     free = problem.free
     names = [p.name for p in free]
     start = dict(start or {})
+    # x = log(p / p_ref), p_ref the geometric mean of the bounds: a unit-free,
+    # order-one coordinate, so that least_squares' relative tolerances and
+    # finite-difference steps (relative to max(1, |x|)) do not depend on the units
+    # or the size of the machine, as they would in log p
+    ref = np.array([0.5 * math.log(p.lower * p.upper) for p in free])
     x0 = np.array(
         [math.log(start.get(p.name, problem.values.get(p.name, p.nominal))) for p in free]
     )
-    lo, hi = (np.array([math.log(getattr(p, b)) for p in free]) for b in ("lower", "upper"))
-    x0 = np.clip(x0, lo + 1e-9, hi - 1e-9)
+    lo, hi = (np.array([math.log(getattr(p, b)) for p in free]) - ref for b in ("lower", "upper"))
+    x0 = np.clip(x0 - ref, lo + 1e-9, hi - 1e-9)
     count, failed = [0], []
 
     def values_of(x):
         vals = dict(problem.values)
-        vals.update({n: math.exp(v) for n, v in zip(names, x, strict=True)})
+        vals.update({n: math.exp(v) for n, v in zip(names, x + ref, strict=True)})
         return vals
 
     def fun(x):
@@ -171,14 +184,14 @@ def calibrate(problem, start=None, max_nfev=None, progress=False):
         x0,
         bounds=(lo, hi),
         method="trf",
-        diff_step=1e-3,
+        diff_step=DIFF_STEP,
         x_scale=1.0,
         max_nfev=max_nfev or 40 * (len(names) + 1),
         # tolerances: see the module docstring
-        xtol=1e-3,
-        ftol=1e-4,
+        xtol=XTOL,
+        ftol=FTOL,
     )
-    sig, identifiable, warnings = identifiability(res.jac, res.cost, free, res.x)
+    sig, identifiable, warnings = identifiability(res.jac, res.cost, free, res.x + ref)
     if failed:
         warnings.append(
             f"{len(failed)} trial parameter sets not simulated, scored as misfits: {failed[0]}"
