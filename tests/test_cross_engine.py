@@ -58,7 +58,9 @@ from nvhlib.identification.problem import build_problem
 from nvhlib.identification.reference import (
     CoulombFriction,
     CubicSpring,
+    EngineMount,
     GearLash,
+    HookeJoint,
     KneeSpring,
     StickSlipClutch,
     TyreCompliance,
@@ -71,6 +73,8 @@ from nvhlib.nonlinear.springs import PolynomialSpring
 TOLERANCE = 5e-3
 DURATION = 4.0  # [s], as the diagnosis tests
 LOAD = 30.0  # steady engine torque of the start under load [N m]
+#: the housing of the mount case: 60 x the engine's inertia, as the effect fixes it
+MOUNT = {"J_housing": 15.0}
 K3 = 2e4  # cubic hardening of the clutch damper [N m/rad^3]: 1.3 times k_c at 0.16 rad
 
 #: effect -> (scenario, reference laws, fitting effects, true effect parameters)
@@ -110,6 +114,18 @@ CASES = {
         [TyreCompliance("driveshaft", inertia=3.0, stiffness=8e4, damping=1500.0)],
         [("tire_compliance", "driveshaft")],
         {"J_wheel": 3.0, "k_tire": 8e4, "c_tire": 1500.0},
+    ),
+    "engine_mount": (
+        "tipin_shuffle",
+        [EngineMount("T_e", inertia=MOUNT["J_housing"], stiffness=6e4, damping=150.0)],
+        [("engine_mount_compliance", "T_e")],
+        {**MOUNT, "k_mount": 6e4, "c_mount": 150.0},
+    ),
+    "hooke_joint": (
+        "tipin_shuffle",
+        [HookeJoint("driveshaft", angle=0.1, phase=1.0)],
+        [("hooke_joint", "driveshaft")],
+        {"beta_driveshaft": 0.1, "phase_driveshaft": 1.0},
     ),
     "none": ("tipin_shuffle", [], [], {}),
 }
@@ -189,7 +205,12 @@ def test_the_first_sample_convention_is_wrong_under_load():
     assert worst > 10 * TOLERANCE
 
 
-@pytest.mark.parametrize("effect", sorted(CASES))
+#: At rest and unloaded the Hooke joint's twist e(theta_1) still offsets the shaft's ends (the
+#: steady start balances it; a start about the first sample leaves the shaft twisted by -e).
+RELAXED_AT_REST = sorted(set(CASES) - {"hooke_joint"})
+
+
+@pytest.mark.parametrize("effect", RELAXED_AT_REST)
 def test_a_record_from_rest_and_unloaded_is_simulated_as_before(effect):
     """First inputs zero, at rest: the steady start is today's start (deviations about the
     first sample, elements relaxed), to round-off, so earlier answers do not change."""

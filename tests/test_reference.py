@@ -16,7 +16,9 @@ from nvhlib.identification.measurement import load_measurement, save_measurement
 from nvhlib.identification.reference import (
     CoulombFriction,
     CubicSpring,
+    EngineMount,
     GearLash,
+    HookeJoint,
     KneeSpring,
     ReferenceError,
     StickSlipClutch,
@@ -494,13 +496,156 @@ def test_records_declare_where_they_start_and_an_undeclared_drifting_one_is_refu
     assert build_problem(sc, drifting, start="rest", settling=0.1).train.start == 20
 
 
-def test_make_record_with_the_reference_refuses_an_effect_it_has_no_law_for():
+def test_make_record_with_the_reference_refuses_an_effect_it_has_no_law_for(monkeypatch):
+    import dataclasses
+
+    from nvhlib.identification.effects import EFFECTS
     from nvhlib.identification.synthetic import make_record
 
-    with pytest.raises(ValueError, match="no law for effect 'hooke_joint'"):
+    own = dataclasses.replace(EFFECTS["gear_lash"], name="users_lash")
+    monkeypatch.setitem(EFFECTS, "users_lash", own)
+    with pytest.raises(ValueError, match="no law for effect 'users_lash'"):
         make_record(
             get_scenario("tipin_shuffle"),
-            [("hooke_joint", "driveshaft")],
+            [("users_lash", "driveshaft")],
             time=0.5,
             engine="reference",
         )
+
+
+@pytest.mark.parametrize(
+    "effect", [("engine_mount_compliance", "T_e"), ("hooke_joint", "driveshaft")]
+)
+def test_make_record_with_the_reference_writes_the_mount_and_the_hooke_joint(effect):
+    """The diagnosis's effects map to the reference's laws with the effect's true values (the
+    housing inertia too, which the effect fixes rather than frees)."""
+    from nvhlib.identification.synthetic import make_record
+
+    rec = make_record(get_scenario("tipin_shuffle"), [effect], time=0.5, seed=4, engine="reference")
+    how = rec.metadata["synthetic"]
+    (law,) = how["truth"]["hidden"]
+    truth = how["truth"]["parameters"]
+    if effect[0] == "hooke_joint":
+        assert law["law"] == "HookeJoint" and law["site"] == "driveshaft"
+        assert (law["angle"], law["phase"]) == (truth["beta_driveshaft"], truth["phase_driveshaft"])
+    else:
+        assert law["law"] == "EngineMount" and law["site"] == "T_e"
+        assert (law["stiffness"], law["damping"]) == (truth["k_mount"], truth["c_mount"])
+        assert "J_housing" not in truth and law["inertia"] > 0  # fixed, not calibrated
+        assert np.std(rec.outputs["a_pt"]) > 0  # the housing moves and its sensor reads it
+
+
+# -- the engine mount and the Hooke joint ----------------------------------------------
+
+
+def mounted_gearbox(J_f=0.5):
+    """engine --k_c-- gearbox =i= final --k_d-- ground, housing on mounts (wheels held)."""
+    m = Model("mounted")
+    Je, Jg, Jf, kc, cc, kd, cd, i = m.parameters("J_e J_g J_f k_c c_c k_d c_d i")
+    m.add_body("engine", theta=Je)
+    m.add_body("gearbox", theta=Jg)
+    m.add_body("final", theta=Jf)
+    m.add_shaft("clutch", "engine", "gearbox", k=kc, c=cc)
+    m.add_gear_pair("gear", "gearbox", "final", ratio=i)
+    m.add_shaft("output", "final", None, k=kd, c=cd)
+    m.add_torque("T", on="engine")
+    vals = {"J_e": 0.2, "J_g": 0.05, "J_f": J_f, "k_c": 800.0, "c_c": 1.0}
+    vals.update({"k_d": 2e4, "c_d": 8.0, "i": 4.0})
+    return m, vals
+
+
+def cumulative(power, t):
+    """Trapezoidal time integral from the first sample [J]."""
+    return np.concatenate([[0.0], np.cumsum(np.diff(t) * 0.5 * (power[1:] + power[:-1]))])
+
+
+MOUNT = EngineMount("T", inertia=3.0, stiffness=3e4, damping=40.0)
+
+
+@pytest.mark.parametrize("T", [50.0, -20.0])
+def test_housing_rolls_back_by_the_whole_output_torque_over_the_mount_stiffness(T):
+    """Free body of the housing at rest, wheels held: the engine's reaction -T and the gear
+    reaction -(i - 1) T, so theta_h = -i T / k_m; the output shaft twists by i T / k_d through
+    the housing-relative gear, theta_g / i + (1 - 1/i) theta_h."""
+    m, vals = mounted_gearbox()
+    t = np.linspace(0.0, 0.2, 201)
+    sim = simulate_reference(m, vals, [MOUNT], t, {"T": np.full(t.size, T)}, ["housing.theta"])
+    i = vals["i"]
+    dof = sim.dof_names
+    q = sim.start.q
+    th = q[dof.index("housing.theta")]
+    assert th == pytest.approx(-i * T / MOUNT.stiffness, rel=1e-12)
+    final = q[dof.index("gearbox.theta")] / i + (1 - 1 / i) * th
+    assert final == pytest.approx(i * T / vals["k_d"], rel=1e-12)
+    clutch = q[dof.index("engine.theta")] - q[dof.index("gearbox.theta")]
+    assert clutch == pytest.approx(T / vals["k_c"], rel=1e-12)
+    # steady under a steady torque: the roll does not move over the run
+    roll = sim.outputs["housing.theta"]
+    assert np.max(np.abs(roll - th)) < 1e-9 * abs(th)
+
+
+def test_mounted_powertrain_keeps_its_energy_balance_with_the_final_drive_turning_in_the_housing():
+    """The input torque acts between crank and housing, so its power is T (w_e - w_h); it goes
+    into the kinetic energy (the final drive at its ABSOLUTE speed w_g / i + (1 - 1/i) w_h),
+    the springs and the dampers.  Checked by hand from the states, to 1e-5 of the work (the
+    trapezoidal rule's error at 10 kHz on the 20-30 Hz modes is about 1e-6)."""
+    m, vals = mounted_gearbox(J_f=0.5)
+    t = np.linspace(0.0, 0.6, 6001)
+    T = 60.0 * np.clip(t / 0.05, 0.0, 1.0) * (1 + 0.5 * np.sin(40.0 * t))
+    sim = simulate_reference(m, vals, [MOUNT], t, {"T": T}, start="rest", settling=0.1, rtol=1e-10)
+    i, a = vals["i"], 1 - 1 / vals["i"]
+    dof = sim.dof_names
+    qe, qg, qh = (sim.q[:, dof.index(f"{b}.theta")] for b in ("engine", "gearbox", "housing"))
+    we, wg, wh = (sim.v[:, dof.index(f"{b}.theta")] for b in ("engine", "gearbox", "housing"))
+    wf = wg / i + a * wh  # the final drive's absolute speed
+    kinetic = 0.5 * (vals["J_e"] * we**2 + vals["J_g"] * wg**2 + vals["J_f"] * wf**2)
+    kinetic += 0.5 * MOUNT.inertia * wh**2
+    twist_c, twist_d = qe - qg, qg / i + a * qh
+    spring = 0.5 * (vals["k_c"] * twist_c**2 + vals["k_d"] * twist_d**2 + MOUNT.stiffness * qh**2)
+    loss = vals["c_c"] * (we - wg) ** 2 + vals["c_d"] * wf**2 + MOUNT.damping * wh**2
+    work, lost = cumulative(T * (we - wh), t), cumulative(loss, t)
+    balance = work - (kinetic + spring - kinetic[0] - spring[0]) - lost
+    print("energy balance", np.max(np.abs(balance)) / np.max(np.abs(work)))
+    assert np.max(np.abs(balance)) < 1e-5 * np.max(np.abs(work))
+    # the check sees the final drive's housing term: without it the balance is far off
+    kinetic_wrong = kinetic - 0.5 * vals["J_f"] * (wf**2 - (wg / i) ** 2)
+    wrong = work - (kinetic_wrong + spring - kinetic_wrong[0] - spring[0]) - lost
+    print("without the housing term", np.max(np.abs(wrong)) / np.max(np.abs(work)))
+    assert np.max(np.abs(wrong)) > 1e-3 * np.max(np.abs(work))
+
+
+def test_hooke_joint_on_a_stiff_shaft_follows_the_analytic_forced_response_at_twice_the_speed():
+    """A flywheel turning at W drives a disc J through a stiff shaft (k, c) with an angled
+    joint: x = theta_b - theta_a obeys J x'' + c x' + k x = phi, phi = -(beta^2/4)(k sin(wt + p)
+    + c w cos(wt + p)), w = 2 W.  After the start has decayed x is the forced response
+    -(beta^2/4) Im[(k + icw)/(k - Jw^2 + icw) exp(i(wt + p))], within 1e-6 of its amplitude."""
+    m = Model("cardan")
+    Ja, Jb, k, c = m.parameters("J_a J_b k c")
+    m.add_body("a", theta=Ja)
+    m.add_body("b", theta=Jb)
+    m.add_shaft("prop", "a", "b", k=k, c=c)
+    vals = {"J_a": 1e9, "J_b": 1.0, "k": 1e4, "c": 60.0}  # omega_n 100 rad/s, zeta 0.3
+    beta, phase, W = 0.12, 0.7, 20.0
+    t = np.linspace(0.0, 1.0, 2001)
+    sim = simulate_reference(
+        m, vals, [HookeJoint("prop", angle=beta, phase=phase)], t, {}, speeds={"a": W}, rtol=1e-10
+    )
+    qa, qb = sim.q[:, 0], sim.q[:, 1]
+    w = 2.0 * W
+    H = (vals["k"] + 1j * vals["c"] * w) / (vals["k"] - vals["J_b"] * w**2 + 1j * vals["c"] * w)
+    forced = -(beta**2 / 4) * np.imag(H * np.exp(1j * (w * (t - t[0]) + 2 * qa[0] + phase)))
+    late = t >= 0.5  # the start's transient has decayed by exp(-15)
+    amplitude = beta**2 / 4 * abs(H)
+    assert np.max(np.abs((qb - qa)[late] - forced[late])) < 1e-6 * amplitude
+    assert np.max(np.abs(sim.v[:, 0] - W)) < 1e-9 * W  # the flywheel keeps its speed
+
+
+def test_the_mount_and_the_joint_refuse_sites_they_cannot_run():
+    m, vals = mounted_gearbox()
+    t = np.linspace(0.0, 0.1, 11)
+    with pytest.raises(ReferenceError, match="torque input"):
+        simulate_reference(m, vals, [EngineMount("clutch", 1.0, 1.0, 0.0)], t, {"T": np.zeros(11)})
+    with pytest.raises(ReferenceError, match="must be a connection"):
+        simulate_reference(m, vals, [HookeJoint(("engine", None), 0.1)], t, {"T": np.zeros(11)})
+    with pytest.raises(ReferenceError, match="angle"):
+        simulate_reference(m, vals, [HookeJoint("clutch", 0.0)], t, {"T": np.zeros(11)})

@@ -308,6 +308,7 @@ def _mount(model, site, scale):
         for e in list(model.elements.values()):
             if isinstance(e, (Connection, Lash)) and e.a == g.driven:
                 new.replace_element(_with_extra(e, [("housing", 1 - 1 / g.ratio)]))
+        _turns_with_housing(new, g)
     # housing 60 x the inertia the input drives, mounts 60 x the stiffness of its shaft:
     # the housing's roll mode then sits at the driven body's own frequency scale
     # (10 Hz for the book's car, Kong et al.'s body vibration from the housing)
@@ -333,6 +334,22 @@ def _mount(model, site, scale):
         ),
     ]
     return new, free, {Jh.name: J}
+
+
+def _turns_with_housing(model, gear):
+    """The driven body's inertia at its absolute speed ``w_driver / i + (1 - 1/i) w_h``.
+
+    The model keeps the driven coordinate at ``theta_driver / i``; the kinetic
+    energy of the rest, ``J (2 a w_driver w_h / i + a^2 w_h^2) / 2`` with
+    ``a = 1 - 1/i``, enters as its two inertial torques (Lagrange).
+    """
+    t = dynamicsymbols._t
+    a = 1 - 1 / gear.ratio
+    J = next(iter(model.bodies[model.resolve_dof(gear.driven)[0]].inertia.values()))
+    acc_h = sp.diff(model.coordinate("housing"), t, 2)
+    acc_driven = sp.diff(model.coordinate(gear.driver), t, 2) / gear.ratio + a * acc_h
+    model.add_linear_force(f"inertia_{gear.name}_driven", on=gear.driven, force=-J * a * acc_h)
+    model.add_linear_force(f"inertia_{gear.name}_housing", on="housing", force=-J * a * acc_driven)
 
 
 def _tire(model, site, scale):

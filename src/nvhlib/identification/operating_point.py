@@ -247,11 +247,17 @@ def record_start(scenario, measurement, model_inputs):
 def initial_speeds(problem):
     """Measured speed of the scenario's speed DOF at the record's start [rad/s or m/s].
 
-    The speed channel over its first 0.1 s (at most a tenth of the record),
-    fitted with a straight line and read at the first sample (a record under
-    load starts with the rigid-body acceleration of its initial load); for a
-    record that does not start in steady state (``start="rest"``), a
-    parabola over its first :data:`STEADY_WINDOW_S` seconds.
+    The speed the record declares for the DOF, if it does
+    (``metadata["start"]["speeds"]``, or the operating point of a record of
+    the independent reference); else the speed channel over its first 0.1 s
+    (at most a tenth of the record), fitted with a straight line and read at
+    the first sample (a record under load starts with the rigid-body
+    acceleration of its initial load); for a record that does not start in
+    steady state (``start="rest"``), a parabola over its first
+    :data:`STEADY_WINDOW_S` seconds.  A response whose period is near the
+    window biases the fit (a Hooke joint's twice-per-revolution forcing at
+    8 Hz moves it by 0.1 % of the speed): a record that knows its initial
+    speed should declare it.
 
     Parameters
     ----------
@@ -279,6 +285,9 @@ def initial_speeds(problem):
         return {}
     channel, dof = sc.speed
     m = problem.measurement
+    declared = _declared_speeds(m)
+    if dof in declared:
+        return {dof: declared[dof]}
     if problem.start == "steady":
         n0, degree = max(2, min(len(m.time) // 10, int(0.1 * sc.sample_rate))), 1
     else:  # not in steady state: the driveline oscillates from the start
@@ -286,3 +295,24 @@ def initial_speeds(problem):
     t = np.asarray(m.time[:n0], float) - m.time[0]
     y = np.asarray(m.outputs[channel][:n0], float) / sc.outputs[channel][1]
     return {dof: float(np.polyfit(t, y, degree)[-1])}
+
+
+def _declared_speeds(measurement):
+    """Initial DOF speeds a record declares [rad/s or m/s] (empty if none)."""
+    meta = measurement.metadata or {}
+    decl = meta.get("start")
+    if isinstance(decl, dict) and isinstance(decl.get("speeds"), dict):
+        speeds = decl["speeds"]
+    else:
+        how = meta.get("synthetic") if isinstance(meta.get("synthetic"), dict) else {}
+        point = how.get("operating_point") if how.get("generator") == _REFERENCE else None
+        speeds = point.get("speeds", {}) if isinstance(point, dict) else {}
+    out = {}
+    for dof, value in speeds.items():
+        if not isinstance(value, (int, float)) or isinstance(value, bool) or value != value:
+            label = measurement.source or measurement.scenario
+            raise ValueError(
+                f"record {label!r}: declared speed of {dof!r} is not a number: {value!r}"
+            )
+        out[str(dof)] = float(value)
+    return out

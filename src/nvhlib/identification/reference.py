@@ -65,6 +65,7 @@ import math
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
+import sympy as sp
 from scipy.integrate import solve_ivp
 from scipy.optimize import root
 
@@ -79,6 +80,8 @@ __all__ = [
     "CubicSpring",
     "StickSlipClutch",
     "TyreCompliance",
+    "EngineMount",
+    "HookeJoint",
     "OperatingPoint",
     "ReferenceSimulation",
     "ReferenceError",
@@ -247,7 +250,117 @@ class TyreCompliance:
     damping: float
 
 
-_LAWS = (GearLash, CoulombFriction, KneeSpring, CubicSpring, StickSlipClutch, TyreCompliance)
+@dataclass(frozen=True)
+class EngineMount:
+    """Powertrain housing on mounts: the grounded housing becomes a body.
+
+    The housing (a body ``"housing"`` of inertia :math:`J_h`, symbols
+    ``J_ref_housing``, ``k_ref_mount``, ``c_ref_mount``) rolls by
+    :math:`\\theta_h` on mounts of stiffness :math:`k_m` and damping
+    :math:`c_m` to ground, and carries the reaction :math:`-T` of the input
+    torque :math:`T` (the site), which acts between the housing and the body
+    it drives.  Every rigid gear pair of the model (ratio :math:`i =
+    \\omega_1/\\omega_2` of driver 1 and driven 2) turns in the housing:
+    its teeth impose the ratio on the rotations *relative to the housing*,
+
+    .. math::
+
+        \\theta_1 - \\theta_h = i\\,(\\theta_2 - \\theta_h)
+        \\quad\\Longrightarrow\\quad
+        \\theta_2 = \\frac{\\theta_1}{i} + \\Bigl(1 - \\frac1i\\Bigr)\\theta_h ,
+
+    so that the model's coordinate :math:`\\theta_1/i` of the driven body
+    misses :math:`a\\theta_h`, :math:`a = 1 - 1/i`.  The reference puts that
+    term where it acts: every connection at the driven body deforms by
+    :math:`\\pm a\\theta_h` more (its lever on :math:`\\theta_h` is the gear
+    reaction on the housing), and the driven body's inertia :math:`J_2`
+    turns at the absolute speed :math:`\\dot\\theta_1/i + a\\dot\\theta_h`:
+    beyond the :math:`\\tfrac12 J_2(\\dot\\theta_1/i)^2` the model already
+    has, its kinetic energy adds
+    :math:`\\tfrac12 J_2\\,(2a\\dot\\theta_1\\dot\\theta_h/i + a^2\\dot\\theta_h^2)`,
+    whose Lagrange terms are the inertial torques
+    :math:`-J_2 a\\ddot\\theta_h` on the driven body and
+    :math:`-J_2 a(\\ddot\\theta_1/i + a\\ddot\\theta_h)` on the housing
+    (two linear forces of the truth model).  The housing's free body then reads
+
+    .. math::
+
+        J_h\\ddot\\theta_h + J_2 a\\,(\\ddot\\theta_1/i + a\\ddot\\theta_h)
+        + c_m\\dot\\theta_h + k_m\\theta_h = -T - a\\,T_2 ,
+
+    with :math:`T_2` the torque the driven side's connections transmit.  At
+    rest with the driven side held, :math:`T_2 = iT` and the housing rolls
+    back by :math:`\\theta_h = -iT/k_m`: the mounts carry the whole output
+    torque (:math:`-T/k_m` without a gear).
+
+    Parameters
+    ----------
+    site : str
+        A torque input of the model on a rotational body (its reaction goes
+        to the housing).
+    inertia : float
+        Housing roll inertia :math:`J_h` [kg m^2], > 0.
+    stiffness : float
+        Mount roll stiffness :math:`k_m` [N m/rad], > 0.
+    damping : float
+        Mount roll damping :math:`c_m` [N m s/rad], >= 0.
+    """
+
+    site: str
+    inertia: float
+    stiffness: float
+    damping: float
+
+
+@dataclass(frozen=True)
+class HookeJoint:
+    """Second-order twist of an angled Cardan (Hooke) joint at a shaft.
+
+    The joint turns the shaft's driving end by
+    :math:`e(\\theta_1) = \\tfrac{\\beta^2}{4}\\sin(2\\theta_1 + \\varphi)`, a
+    known function of the *absolute* rotation :math:`\\theta_1` of the
+    shaft's port ``a``; the shaft's stiffness :math:`k` and damping
+    :math:`c` then carry the extra force
+
+    .. math::
+
+        \\phi = -\\Bigl(k e + c\\dot e\\Bigr), \\qquad
+        \\dot e = \\frac{\\beta^2}{2}\\cos(2\\theta_1 + \\varphi)\\,\\dot\\theta_1,
+
+    along the shaft's lever (a forcing at twice the shaft speed).  The moment
+    :math:`\\phi\\,\\partial e/\\partial\\theta_1` on the input yoke is of
+    order :math:`\\beta^2` smaller and left out.  Smooth: no events.
+
+    Parameters
+    ----------
+    site : str
+        A connection between two rotations (the propeller shaft; kept).
+    angle : float
+        Effective joint angle :math:`\\beta` [rad], > 0.
+    phase : float
+        Yoke phase :math:`\\varphi` at zero rotation [rad].
+    stiffness, damping : float, optional
+        :math:`k` [N m/rad] and :math:`c` [N m s/rad]; default the connection's.
+    """
+
+    site: str
+    angle: float
+    phase: float = 0.0
+    stiffness: float = None
+    damping: float = None
+
+
+_LAWS = (
+    GearLash,
+    CoulombFriction,
+    KneeSpring,
+    CubicSpring,
+    StickSlipClutch,
+    TyreCompliance,
+    EngineMount,
+    HookeJoint,
+)
+_LINEAR_CHANGES = (TyreCompliance, EngineMount)
 
 
 # -- results --------------------------------------------------------------------------
@@ -328,7 +441,7 @@ class ReferenceSimulation:
 
 
 def truth_model(model, values, hidden=()):
-    """Apply the linear changes (:class:`TyreCompliance`) of a hidden truth to a model.
+    """Apply the linear changes (:class:`TyreCompliance`, :class:`EngineMount`) of a truth.
 
     The new model is built with :class:`nvhlib.core.model.Model` directly;
     the original is not modified.
@@ -340,7 +453,8 @@ def truth_model(model, values, hidden=()):
     values : dict of str to float
         A value for every symbol of ``model`` [SI].
     hidden : sequence
-        Hidden laws; only :class:`TyreCompliance` changes the model.
+        Hidden laws; only :class:`TyreCompliance` and :class:`EngineMount`
+        change the model.
 
     Returns
     -------
@@ -352,7 +466,9 @@ def truth_model(model, values, hidden=()):
     Raises
     ------
     ReferenceError
-        For a site that is not a connection between two bodies.
+        For a tyre site that is not a connection between two bodies, a mount
+        site that is not a torque input on a rotation, or a gear train the
+        housing kinematics does not cover.
 
     Examples
     --------
@@ -370,6 +486,8 @@ def truth_model(model, values, hidden=()):
             raise ReferenceError(f"hidden law {law!r} is not one of {[c.__name__ for c in _LAWS]}")
         if isinstance(law, TyreCompliance):
             model, values = _split_with_tyre(model, values, law)
+        elif isinstance(law, EngineMount):
+            model, values = _mount_housing(model, values, law)
     return model, values
 
 
@@ -405,6 +523,73 @@ def _split_with_tyre(model, values, law):
     return new, values
 
 
+def _mount_housing(model, values, law):
+    """The model with its housing on mounts (see :class:`EngineMount`)."""
+    from nvhlib.core.elements import Connection, GearConstraint, Input
+
+    inp = model.elements.get(law.site)
+    body = inp.on.partition(".")[0] if isinstance(inp, Input) and isinstance(inp.on, str) else None
+    if body not in model.bodies or "theta" not in model.bodies[body].coordinates:
+        raise ReferenceError(
+            f"EngineMount: site {law.site!r} must be a torque input on a rotational body of "
+            f"model {model.name!r}"
+        )
+    _positive(law.inertia, "EngineMount.inertia")
+    _positive(law.stiffness, "EngineMount.stiffness")
+    if not law.damping >= 0:
+        raise ReferenceError(f"EngineMount.damping must be >= 0, got {law.damping!r}")
+    if "housing" in model.bodies or "mounts" in model.elements:
+        raise ReferenceError(
+            f"EngineMount: model {model.name!r} already has a body 'housing' or an element 'mounts'"
+        )
+    gears = {model.resolve_dof(g.driven)[0]: g for g in model.gear_constraints}
+    for g in gears.values():
+        if model.resolve_dof(g.driver)[0] in gears:
+            raise ReferenceError(
+                f"EngineMount: gear {g.name!r} is driven through another gear; the housing "
+                "kinematics of a gear chain is not written"
+            )
+    new = Model(f"{model.name}__ref_mount", model.description)
+    new.bodies = dict(model.bodies)
+    new.parameter_kinds = dict(model.parameter_kinds)
+    Jh, km, cm = new.parameters("J_ref_housing k_ref_mount c_ref_mount")
+    new.add_body("housing", label="powertrain housing (reference truth)", theta=Jh)
+    for name, e in model.elements.items():
+        touched = [p for p in e.ports() if isinstance(p, str) and p.partition(".")[0] in gears]
+        if touched and not isinstance(e, (Connection, GearConstraint)):
+            raise ReferenceError(
+                f"EngineMount: element {name!r} acts on a gear-driven body; only connections "
+                "there are moved with the housing"
+            )
+        if isinstance(e, Connection) and touched:
+            terms = list(e.extra)
+            for end, sign in ((e.a, 1), (e.b, -1)):
+                g = gears.get(end.partition(".")[0]) if isinstance(end, str) else None
+                if g is not None:
+                    terms.append(("housing", sign * (1 - 1 / g.ratio)))
+            e = Connection(name, e.a, e.b, e.k, e.c, e.kind, terms)
+        new.elements[name] = e
+    new.add_mount("mounts", "housing", None, k=km, c=cm)
+    new.add_linear_force(f"reaction_{law.site}", "housing", -inp.symbol)
+    t = _time_symbol()
+    housing = new.coordinate("housing")
+    for driven, g in gears.items():
+        a = 1 - 1 / g.ratio
+        J2 = next(iter(model.bodies[driven].inertia.values()))
+        absolute = sp.diff(new.coordinate(g.driver), t, 2) / g.ratio + a * sp.diff(housing, t, 2)
+        new.add_linear_force(f"inertia_{driven}_housing", driven, -J2 * a * sp.diff(housing, t, 2))
+        new.add_linear_force(f"inertia_housing_{driven}", "housing", -J2 * a * absolute)
+    values.update({"J_ref_housing": law.inertia, "k_ref_mount": law.stiffness})
+    values["c_ref_mount"] = law.damping
+    return new, values
+
+
+def _time_symbol():
+    from sympy.physics.mechanics import dynamicsymbols
+
+    return dynamicsymbols._t
+
+
 # -- resolved laws (numbers on levers) ------------------------------------------------
 
 
@@ -416,6 +601,7 @@ class _Law:
 
     def __init__(self, spec, g, h, name):
         self.spec, self.g, self.h, self.name = spec, g, h, name
+        self.sense = g  # the lever of what the law reads (its deformation, unless it says)
 
     def delta(self, q, v, u, ud):
         return self.g @ q + self.h @ u, self.g @ v + self.h @ ud
@@ -423,6 +609,11 @@ class _Law:
     def stiffness(self):
         """Restoring stiffness when engaged (for rigid-body modes and scales)."""
         return 0.0
+
+    def static_load(self, q, v0, u0, eps):
+        """Force at the static state ``(q, v0)`` and its gradient by ``q``."""
+        f, kd = self.static_force(self.g @ q + self.h @ u0, eps)
+        return f, kd * self.g
 
 
 class _Lash(_Law):
@@ -554,6 +745,44 @@ class _Cubic(_Law):
 
     def static_force(self, d, eps):
         return self.k3 * d**3, 3.0 * self.k3 * d**2
+
+    def events(self, mode):
+        return []
+
+    def mode_at(self, d, dd):
+        return "smooth"
+
+    def violation(self, *args):
+        return -1.0
+
+
+class _Hooke(_Law):
+    """The twist of a Cardan joint: it reads the absolute rotation of the input yoke."""
+
+    modes = ("smooth",)
+
+    def __init__(self, spec, g, h, name, k, c, yoke):
+        super().__init__(spec, g, h, name)
+        _positive(spec.angle, f"{name}: angle")
+        if not (isinstance(spec.phase, (int, float, np.floating)) and math.isfinite(spec.phase)):
+            raise ReferenceError(f"{name}: phase must be a finite number, got {spec.phase!r}")
+        _positive(k, f"{name}: stiffness")
+        self.k, self.c, self.b2, self.phase = k, c or 0.0, spec.angle**2, float(spec.phase)
+        self.sense = yoke
+
+    def delta(self, q, v, u, ud):
+        return self.sense @ q, self.sense @ v  # input yoke: absolute angle and speed
+
+    def force(self, mode, theta, omega, z, t, sig):
+        arg = 2.0 * theta + self.phase
+        s, co = math.sin(arg), math.cos(arg)
+        phi = -(self.k * self.b2 / 4.0 * s + self.c * self.b2 / 2.0 * co * omega)
+        dtheta = -(self.k * self.b2 / 2.0 * co - self.c * self.b2 * s * omega)
+        return phi, dtheta, -self.c * self.b2 / 2.0 * co
+
+    def static_load(self, q, v0, u0, eps):
+        phi, dtheta, _ = self.force("smooth", self.sense @ q, self.sense @ v0, 0.0, 0.0, None)
+        return phi, dtheta * self.sense
 
     def events(self, mode):
         return []
@@ -702,7 +931,7 @@ class _Engine:
         self.signals = {k: np.asarray(v, dtype=float) for k, v in (signals or {}).items()}
         self.laws, self.replaced = [], {}
         for spec in hidden:
-            if isinstance(spec, TyreCompliance):
+            if isinstance(spec, _LINEAR_CHANGES):
                 continue
             self.laws.append(self._resolve(spec, _law_name(spec)))
         self.Minv = np.linalg.inv(self.M)
@@ -756,6 +985,12 @@ class _Engine:
             return _Knee(spec, g, h, name, ks)
         if isinstance(spec, CubicSpring):
             return _Cubic(spec, g, h, name)
+        if isinstance(spec, HookeJoint):
+            if conn is None:
+                raise ReferenceError(f"{name}: the site must be a connection (the shaft)")
+            ks = k if spec.stiffness is None else spec.stiffness
+            cs = c if spec.damping is None else spec.damping
+            return _Hooke(spec, g, h, name, ks, cs, _yoke_lever(self.lin, conn, name))
         if isinstance(spec, CoulombFriction):
             return _Friction(spec, g, h, name)
         raise ReferenceError(f"{name}: unknown law {spec!r}")
@@ -810,8 +1045,8 @@ class _Engine:
             phi, kd, cd = law.force(mode, d, dd, zi, t, self.sig)
             F -= law.g * phi
             if jacobian:
-                dFdq -= kd * np.outer(law.g, law.g)
-                dFdv -= cd * np.outer(law.g, law.g)
+                dFdq -= kd * np.outer(law.g, law.sense)
+                dFdv -= cd * np.outer(law.g, law.sense)
             if i in self.zindex:
                 j = self.zindex[i]
                 if jacobian:
@@ -971,7 +1206,7 @@ def operating_point(engine, speeds=None, start="steady", gauge=None):
     Frest = F - engine.M @ a_rigid
     for i, phi in ground.items():
         Frest -= engine.laws[i].g * phi
-    q0 = _static_deflection(engine, R, Kt, Frest, q_gauge, u0)
+    q0 = _static_deflection(engine, R, Kt, Frest, q_gauge, u0, v0)
     modes = tuple(_initial_mode(engine, law, q0, v0, u0) for law in engine.laws)
     y = np.concatenate([q0, v0, np.zeros(engine.nz)])
     for i, law in enumerate(engine.laws):
@@ -1056,7 +1291,7 @@ def _rigid_acceleration(engine, R, F, modes):
     return alpha, out
 
 
-def _static_deflection(engine, R, Kt, Frest, q_gauge, u0, eps=1e-9, x0=None):
+def _static_deflection(engine, R, Kt, Frest, q_gauge, u0, v0, eps=1e-9, x0=None):
     """Solve ``K q + sum g phi(g q + h u0) = Frest`` with the rigid-body gauge fixed.
 
     A lash inside its band carries no force and leaves its two sides free to
@@ -1072,10 +1307,10 @@ def _static_deflection(engine, R, Kt, Frest, q_gauge, u0, eps=1e-9, x0=None):
         q, lam = x[:n], x[n:]
         res = engine.K @ q - Frest + MR @ lam
         J = engine.K.copy()
-        for law, hu in laws:
-            f, kd = law.static_force(law.g @ q + hu, eps)
+        for law, _hu in laws:
+            f, grad = law.static_load(q, v0, u0, eps)
             res = res + law.g * f
-            J = J + kd * np.outer(law.g, law.g)
+            J = J + np.outer(law.g, grad)
         top = np.hstack([J, MR])
         bottom = np.hstack([MR.T, np.zeros((r, r))])
         return np.concatenate([res, MR.T @ (q - q_gauge)]), np.vstack([top, bottom])
@@ -1094,7 +1329,7 @@ def _static_deflection(engine, R, Kt, Frest, q_gauge, u0, eps=1e-9, x0=None):
         isinstance(law, _Lash) and abs(law.g @ sol.x[:n] + hu) <= law.half for law, hu in laws
     ):
         # no lash rests inside its band: solve again without the centring stiffness, exactly
-        return _static_deflection(engine, R, Kt, Frest, q_gauge, u0, eps=0.0, x0=sol.x)
+        return _static_deflection(engine, R, Kt, Frest, q_gauge, u0, v0, eps=0.0, x0=sol.x)
     res = fun(sol.x)[0]
     scale = max(np.max(np.abs(Frest)), np.max(np.abs(engine.K @ sol.x[:n])), 1e-300)
     if not np.all(np.isfinite(sol.x)) or np.max(np.abs(res[:n])) > 1e-8 * scale:
@@ -1491,6 +1726,19 @@ def _lever(lin, site, name):
             f"{name}: site must be a connection name, a pair of DOFs or a lever of shape ({n},)"
         )
     return g, np.zeros(m), None
+
+
+def _yoke_lever(lin, conn, name):
+    """Lever of the absolute rotation of a connection's port ``a`` (a rotational body)."""
+    end = lin.model.elements[conn].a
+    body = end.partition(".")[0] if isinstance(end, str) else None
+    if body not in lin.model.bodies:
+        raise ReferenceError(f"{name}: port a of {conn!r} must be a rotational body, got {end!r}")
+    dof = end.partition(".")[2] or next(iter(lin.model.bodies[body].coordinates))
+    if dof not in ("theta", "pitch"):
+        raise ReferenceError(f"{name}: port a of {conn!r} is not a rotation ({end!r})")
+    om = lin.output_map([f"{body}.{dof}"])
+    return om.Yq[0].copy()
 
 
 def _dof_index(lin, dof, name="speeds"):

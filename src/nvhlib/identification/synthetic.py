@@ -150,8 +150,8 @@ def make_record(
         with located events, started in steady state under the initial
         load of the excitation; ``time`` must then be a length).  The
         reference knows the effects ``gear_lash``, ``coulomb_friction``,
-        ``nonlinear_stiffness`` (its knee spring), ``tire_compliance`` and
-        ``clutch_stick_slip``.
+        ``nonlinear_stiffness`` (its knee spring), ``tire_compliance``,
+        ``clutch_stick_slip``, ``engine_mount_compliance`` and ``hooke_joint``.
 
     Returns
     -------
@@ -248,6 +248,13 @@ _REFERENCE_LAWS = {
     ),
     "clutch_stick_slip": lambda ref, site, v: ref.StickSlipClutch(
         site, capacity=v[f"kappa_{site}"], static_ratio=v[f"rs_{site}"], signal="F_c"
+    ),
+    # the housing inertia is one the effect fixes (not calibrated), a value all the same
+    "engine_mount_compliance": lambda ref, site, v: ref.EngineMount(
+        site, inertia=v["J_housing"], stiffness=v["k_mount"], damping=v["c_mount"]
+    ),
+    "hooke_joint": lambda ref, site, v: ref.HookeJoint(
+        site, angle=v[f"beta_{site}"], phase=v[f"phase_{site}"]
     ),
 }
 
