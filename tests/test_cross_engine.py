@@ -2,9 +2,10 @@
 
 For every law the reference simulator knows (:mod:`nvhlib.identification.reference`:
 gear lash, Coulomb friction, knee spring, cubic spring, stick-slip clutch, tyre
-compliance, and none), a noise-free record of the book's tip-in scenario (the
-clutch's on the clutch scenario, whose excitation is the same tip-in times 1.3
-with a clamp-force dip) is made by the reference, started
+compliance, engine mount, Hooke joint, and none), a noise-free record of the
+book's tip-in scenario (the clutch's on the clutch scenario, whose excitation is
+the same tip-in times 1.3 with a clamp-force dip) is made by the reference,
+started
 
 * from rest: zero speed and zero initial engine torque (the excitation shifted
   so that its first sample is zero), and
@@ -23,8 +24,8 @@ equations with first-order-hold inputs and located events, the reference with
 Radau at rtol 1e-8, the fitting path with its fixed-grid exact integrator at four
 sub-steps per sample (what the diagnosis uses).  Measured on this machine: the
 lash, friction, knee-spring, clutch, tyre and linear cases agree within NRMSE
-3e-6 on every channel from either start (under load the initial speed is read
-from the record's first 0.1 s, which costs the 2e-6), the cubic spring within
+1.4e-6 on every channel from either start (under load at the initial speed the
+record declares; read off its first 0.1 s it cost 2e-6), the cubic spring within
 2.3e-5 (its cubic term is iterated per window by the fixed-grid integrator).  A
 convention error leaves far more: the lash record under load simulated about its
 first sample (lash mid-gap, inputs as deviations) misses by 0.28 to 0.38 (the
@@ -33,6 +34,17 @@ magnitude above the agreement and two below the convention error.  The record
 started out of steady state (at rest deflections under load, with a declared
 settling window) agrees within 2.4e-3: its initial speed is estimated from the
 record while the driveline already oscillates.
+
+The engine mount and the Hooke joint agree within NRMSE 2e-7 and 4e-6.  Two
+disagreements were found on the way, and the fitting side was the wrong one
+both times.  (1) The mount effect kept the final drive's inertia at the gear
+coordinate :math:`\\theta_g/i`, whereas it turns at :math:`\\dot\\theta_g/i +
+(1 - 1/i)\\dot\\theta_h` in the rolling housing: 0.5 % on ``a_pt``, gone once
+the effect adds that kinetic energy (the reference's energy balance, checked by
+hand in ``tests/test_reference.py``, misses by 1 % without it).  (2) The fitting
+path read the initial speed off the record's first 0.1 s with a straight line,
+which the joint's 8 Hz response biases by 0.2 rad/s (0.6 %); it now takes the
+initial speed a record declares (the reference declares it).
 
 Where the two laws differ in form, the reference is compared with the fitting
 model that has the *same* law: the reference's cubic spring

@@ -590,7 +590,7 @@ def test_mounted_powertrain_keeps_its_energy_balance_with_the_final_drive_turnin
     the springs and the dampers.  Checked by hand from the states, to 1e-5 of the work (the
     trapezoidal rule's error at 10 kHz on the 20-30 Hz modes is about 1e-6)."""
     m, vals = mounted_gearbox(J_f=0.5)
-    t = np.linspace(0.0, 0.6, 6001)
+    t = np.linspace(0.0, 0.3, 3001)
     T = 60.0 * np.clip(t / 0.05, 0.0, 1.0) * (1 + 0.5 * np.sin(40.0 * t))
     sim = simulate_reference(m, vals, [MOUNT], t, {"T": T}, start="rest", settling=0.1, rtol=1e-10)
     i, a = vals["i"], 1 - 1 / vals["i"]

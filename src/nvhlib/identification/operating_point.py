@@ -277,8 +277,8 @@ def initial_speeds(problem):
     >>> from nvhlib.identification.scenarios import get_scenario
     >>> rec = scenario_record("tipin_shuffle", [], duration=3.0, noise=0.0)
     >>> p = build_problem(get_scenario("tipin_shuffle"), rec)
-    >>> {k: round(v, 3) for k, v in initial_speeds(p).items()}
-    {'engine': 209.439}
+    >>> {k: round(v, 6) for k, v in initial_speeds(p).items()}   # declared: 2000 rpm
+    {'engine': 209.43951}
     """
     sc = problem.scenario
     if sc.speed is None:

@@ -47,6 +47,15 @@ or indices with ``b=None`` for ground, or a lever vector :math:`g`)
 :class:`TyreCompliance`
     a linear change of the model itself: the connection is split by a wheel
     inertia and a tyre spring-damper, built with :class:`nvhlib.core.model.Model`.
+:class:`EngineMount`
+    a linear change too: the grounded powertrain housing becomes a body on
+    mounts that takes the input torque's reaction, and every gear turns in
+    it (the housing kinematics are derived in the class's docstring).
+:class:`HookeJoint`
+    the twist :math:`\\tfrac{\\beta^2}{4}\\sin(2\\theta_1 + \\varphi)` of an
+    angled Cardan joint, acting through the shaft's stiffness and damping,
+    with :math:`\\theta_1` the absolute rotation of the shaft's driving end
+    (smooth; it is part of the static balance of the start).
 
 The record starts at an absolute operating point (:func:`operating_point`):
 given the initial inputs and the measured initial speeds, the rigid-body
@@ -1384,7 +1393,7 @@ def simulate_reference(
     hidden : sequence
         Hidden laws (:class:`GearLash`, :class:`CoulombFriction`,
         :class:`KneeSpring`, :class:`CubicSpring`, :class:`StickSlipClutch`,
-        :class:`TyreCompliance`).
+        :class:`TyreCompliance`, :class:`EngineMount`, :class:`HookeJoint`).
     time : array_like, shape (N,)
         Sample times [s], increasing.
     inputs : dict of str to array_like, shape (N,)

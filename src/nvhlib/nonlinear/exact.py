@@ -404,7 +404,7 @@ class ExactRun(Run):
         X = np.vstack([x0, x0 + tau * xd + 0.5 * tau**2 * (A @ xd)])
         self._state_terms(cm, ts, X, W)
         scale = 1.0 + np.abs(W[:, iterated]).max()
-        change = np.inf
+        change = previous = np.inf
         for _ in range(40):
             self.n_iterations += 1
             X = self._propagate(x0, W, steps, disc)
@@ -413,6 +413,11 @@ class ExactRun(Run):
             change = np.abs(W[1:, iterated] - old).max()
             if change <= 1e-10 * scale:
                 return X, W
+            # the fixed point diverges on this window (a stiff polynomial spring over a long
+            # window grows without bound, to overflow): give up at once and halve it
+            if not change < 2.0 * previous:
+                break
+            previous = change
         if len(ts) > 2:
             half = len(ts) // 2 + 1
             return self._window(cm, ts[:half], j0, x0, w0, disc)
