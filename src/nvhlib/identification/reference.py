@@ -77,7 +77,9 @@ import numpy as np
 import sympy as sp
 from scipy.integrate import solve_ivp
 from scipy.optimize import root
+from sympy.physics.mechanics import dynamicsymbols
 
+from nvhlib.core.elements import Connection, GearConstraint, Input
 from nvhlib.core.model import Model
 from nvhlib.identification.measurement import Measurement
 from nvhlib.linear.system import LinearSystem
@@ -501,8 +503,6 @@ def truth_model(model, values, hidden=()):
 
 
 def _split_with_tyre(model, values, law):
-    from nvhlib.core.model import Connection
-
     site = model.elements.get(law.site)
     if not isinstance(site, Connection) or site.b is None or isinstance(site.a, tuple):
         raise ReferenceError(
@@ -534,8 +534,6 @@ def _split_with_tyre(model, values, law):
 
 def _mount_housing(model, values, law):
     """The model with its housing on mounts (see :class:`EngineMount`)."""
-    from nvhlib.core.elements import Connection, GearConstraint, Input
-
     inp = model.elements.get(law.site)
     body = inp.on.partition(".")[0] if isinstance(inp, Input) and isinstance(inp.on, str) else None
     if body not in model.bodies or "theta" not in model.bodies[body].coordinates:
@@ -564,23 +562,10 @@ def _mount_housing(model, values, law):
     Jh, km, cm = new.parameters("J_ref_housing k_ref_mount c_ref_mount")
     new.add_body("housing", label="powertrain housing (reference truth)", theta=Jh)
     for name, e in model.elements.items():
-        touched = [p for p in e.ports() if isinstance(p, str) and p.partition(".")[0] in gears]
-        if touched and not isinstance(e, (Connection, GearConstraint)):
-            raise ReferenceError(
-                f"EngineMount: element {name!r} acts on a gear-driven body; only connections "
-                "there are moved with the housing"
-            )
-        if isinstance(e, Connection) and touched:
-            terms = list(e.extra)
-            for end, sign in ((e.a, 1), (e.b, -1)):
-                g = gears.get(end.partition(".")[0]) if isinstance(end, str) else None
-                if g is not None:
-                    terms.append(("housing", sign * (1 - 1 / g.ratio)))
-            e = Connection(name, e.a, e.b, e.k, e.c, e.kind, terms)
-        new.elements[name] = e
+        new.elements[name] = e if isinstance(e, GearConstraint) else _moved(e, gears)
     new.add_mount("mounts", "housing", None, k=km, c=cm)
     new.add_linear_force(f"reaction_{law.site}", "housing", -inp.symbol)
-    t = _time_symbol()
+    t = dynamicsymbols._t
     housing = new.coordinate("housing")
     for driven, g in gears.items():
         a = 1 - 1 / g.ratio
@@ -593,10 +578,26 @@ def _mount_housing(model, values, law):
     return new, values
 
 
-def _time_symbol():
-    from sympy.physics.mechanics import dynamicsymbols
-
-    return dynamicsymbols._t
+def _moved(element, gears):
+    """An element at a gear-driven body with its deformation relative to the housing."""
+    touched = [p for p in element.ports() if isinstance(p, str) and p.partition(".")[0] in gears]
+    if not touched:
+        return element
+    ends = [
+        (end, sign)
+        for end, sign in ((element.a, 1), (element.b, -1))
+        if isinstance(end, str) and end.partition(".")[0] in gears
+    ]
+    if not isinstance(element, Connection) or len(ends) != len(touched):
+        raise ReferenceError(
+            f"EngineMount: element {element.name!r} acts on a gear-driven body other than by "
+            "a plain end of a connection; its housing term is not written"
+        )
+    terms = list(element.extra)
+    for end, sign in ends:
+        terms.append(("housing", sign * (1 - 1 / gears[end.partition(".")[0]].ratio)))
+    e = element
+    return Connection(e.name, e.a, e.b, e.k, e.c, e.kind, terms)
 
 
 # -- resolved laws (numbers on levers) ------------------------------------------------
@@ -939,6 +940,7 @@ class _Engine:
         self.U = np.array([_signal_array(inputs, name, self.time) for name in self.input_names])
         self.signals = {k: np.asarray(v, dtype=float) for k, v in (signals or {}).items()}
         self.laws, self.replaced = [], {}
+        self.mounted = any(isinstance(spec, EngineMount) for spec in hidden)
         for spec in hidden:
             if isinstance(spec, _LINEAR_CHANGES):
                 continue
@@ -999,7 +1001,8 @@ class _Engine:
                 raise ReferenceError(f"{name}: the site must be a connection (the shaft)")
             ks = k if spec.stiffness is None else spec.stiffness
             cs = c if spec.damping is None else spec.damping
-            return _Hooke(spec, g, h, name, ks, cs, _yoke_lever(self.lin, conn, name))
+            yoke = _yoke_lever(self.lin, conn, name, self.mounted)
+            return _Hooke(spec, g, h, name, ks, cs, yoke)
         if isinstance(spec, CoulombFriction):
             return _Friction(spec, g, h, name)
         raise ReferenceError(f"{name}: unknown law {spec!r}")
@@ -1737,8 +1740,12 @@ def _lever(lin, site, name):
     return g, np.zeros(m), None
 
 
-def _yoke_lever(lin, conn, name):
-    """Lever of the absolute rotation of a connection's port ``a`` (a rotational body)."""
+def _yoke_lever(lin, conn, name, mounted=False):
+    """Lever of the absolute rotation of a connection's port ``a`` (a rotational body).
+
+    In a housing on mounts (``mounted``) a gear-driven body turns by
+    :math:`\\theta_1/i + (1 - 1/i)\\theta_h` (see :class:`EngineMount`).
+    """
     end = lin.model.elements[conn].a
     body = end.partition(".")[0] if isinstance(end, str) else None
     if body not in lin.model.bodies:
@@ -1746,8 +1753,14 @@ def _yoke_lever(lin, conn, name):
     dof = end.partition(".")[2] or next(iter(lin.model.bodies[body].coordinates))
     if dof not in ("theta", "pitch"):
         raise ReferenceError(f"{name}: port a of {conn!r} is not a rotation ({end!r})")
-    om = lin.output_map([f"{body}.{dof}"])
-    return om.Yq[0].copy()
+    lever = lin.output_map([f"{body}.{dof}"]).Yq[0].copy()
+    model = lin.model
+    for g in model.gear_constraints if mounted else ():
+        if model.resolve_dof(g.driven)[0] == body:
+            ratio = sp.sympify(g.ratio)
+            ratio = float(ratio.subs({s: lin.parameters[str(s)] for s in ratio.free_symbols}))
+            lever += (1 - 1 / ratio) * lin.output_map(["housing.theta"]).Yq[0]
+    return lever
 
 
 def _dof_index(lin, dof, name="speeds"):
