@@ -562,12 +562,14 @@ def cumulative(power, t):
 MOUNT = EngineMount("T", inertia=3.0, stiffness=3e4, damping=40.0)
 
 
-@pytest.mark.parametrize("T", [50.0, -20.0])
-def test_housing_rolls_back_by_the_whole_output_torque_over_the_mount_stiffness(T):
+@pytest.mark.parametrize(("T", "ratio"), [(50.0, 4.0), (-20.0, 4.0), (30.0, 1.0)])
+def test_housing_rolls_back_by_the_whole_output_torque_over_the_mount_stiffness(T, ratio):
     """Free body of the housing at rest, wheels held: the engine's reaction -T and the gear
-    reaction -(i - 1) T, so theta_h = -i T / k_m; the output shaft twists by i T / k_d through
-    the housing-relative gear, theta_g / i + (1 - 1/i) theta_h."""
+    reaction -(i - 1) T, so theta_h = -i T / k_m (-T / k_m through a 1:1 gear); the output
+    shaft twists by i T / k_d through the housing-relative gear, theta_g / i + (1 - 1/i)
+    theta_h."""
     m, vals = mounted_gearbox()
+    vals["i"] = ratio
     t = np.linspace(0.0, 0.2, 201)
     sim = simulate_reference(m, vals, [MOUNT], t, {"T": np.full(t.size, T)}, ["housing.theta"])
     i = vals["i"]
