@@ -87,7 +87,7 @@ bad-input: $(STAMP) ## Bad-input corpus, CLI errors, loader and property tests (
 
 test: $(STAMP) ## ruff, library tests (incl. docstring, safety, bad-input checks), doctests, nbval
 	$(LINT_STEPS)
-	MPLBACKEND=Agg $(PYTEST) -q -n $(JOBS) tests
+	MPLBACKEND=Agg $(PYTEST) -q -n $(JOBS) --dist loadgroup tests
 	MPLBACKEND=Agg $(PYTEST) -q -n $(JOBS) --doctest-modules src/nvhlib
 	$(PYTEST) -q -n $(JOBS) --dist loadfile --nbval --nbval-current-env \
 	  --nbval-sanitize-with .nbval_sanitize.cfg notebooks/

@@ -477,7 +477,7 @@ def test_records_declare_where_they_start_and_an_undeclared_drifting_one_is_refu
     assert build_problem(sc, ref).start == "steady"
     rest = scenario_record(sc, [], duration=1.0, noise=0.0, start="rest", settling=0.25)
     assert declared_start(rest) == ("rest", 0.25)
-    fit = make_record(sc, [], time=1.0, seed=1)
+    fit = make_record(sc, [], time=1.0, seed=1, engine="fitting")
     assert declared_start(fit) == ("first_sample", 0.0)
     assert build_problem(sc, fit).start == "first_sample"
     made = make_record(sc, [], time=1.0, seed=1, engine="reference")

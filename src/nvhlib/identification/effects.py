@@ -6,6 +6,10 @@ with the effect added plus the free parameters it brings (nominal value,
 bounds, unit, source of the typical range).  The original model is never
 modified.  :data:`EFFECTS` holds the library; :func:`register_effect` adds
 a user's own.
+
+This module is longer than 500 lines because each effect's transformation
+stands next to its priors and its entry in the library, one effect after the
+other: splitting them would separate a prior from the model change it scales.
 """
 
 import copy
@@ -26,6 +30,7 @@ from nvhlib.nonlinear.elements import (
     CoulombFriction,
     HookeJoint,
     Lash,
+    PolynomialSpring,
     ProgressiveSpring,
     StickSlipClutch,
 )
@@ -273,6 +278,29 @@ def _progressive(model, site, scale):
     return new, [kn, al], {}
 
 
+def _cubic(model, site, scale):
+    e = model.elements[site]
+    k3 = sp.Symbol(f"k3_{site}", real=True)
+    new = _copy(model, f"cubic_{site}")
+    new.add_element(PolynomialSpring(f"cubic_{site}", e.a, e.b, {3: k3}, extra=e.extra))
+    unit = "N/m^3" if model.is_translational(e.a) else "N*m/rad^3"
+    # k3 delta_peak^3 as a multiple of the linear force k delta_peak at the peak
+    # deflection: 0.5 x nominal, 0.01 x (hardly harder) to 5 x (the knee spring's range)
+    peak = scale.peak_deflection
+    free = [
+        scaled_parameter(
+            k3.name,
+            scale.stiffness / peak**2 if peak > 0 else float("nan"),
+            "stiffness / peak deflection^2",
+            (0.5, 0.01, 5.0),
+            unit,
+            (),
+            "smooth hardening; at the peak deflection 0.01-5 x the linear force (ours)",
+        )
+    ]
+    return new, free, {}
+
+
 def _hooke(model, site, scale):
     e = model.elements[site]
     beta = sp.Symbol(f"beta_{site}", real=True)
@@ -478,6 +506,14 @@ for _eff in [
         "residual grows with the square of the deflection; curvature in the restoring-force view",
         _connections(("shaft", "spring", "mount", "clutch")),
         _progressive,
+    ),
+    Effect(
+        "cubic_stiffness",
+        "smooth cubic hardening stiffness",
+        "residual grows with the cube of the deflection, with no knee: smooth curvature "
+        "in the restoring-force view (the smooth alternative to nonlinear_stiffness)",
+        _connections(("shaft", "spring", "mount", "clutch")),
+        _cubic,
     ),
 ]:
     EFFECTS[_eff.name] = _eff

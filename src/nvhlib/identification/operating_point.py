@@ -155,8 +155,8 @@ def declared_start(measurement):
     Examples
     --------
     >>> from nvhlib.identification.synthetic import load_book_record
-    >>> declared_start(load_book_record("tipin_A")[1])   # made about its first sample
-    ('first_sample', 0.0)
+    >>> declared_start(load_book_record("tipin_A")[1])   # made in steady state under load
+    ('steady', 0.0)
     """
     meta = measurement.metadata or {}
     how = meta.get("synthetic") if isinstance(meta.get("synthetic"), dict) else {}

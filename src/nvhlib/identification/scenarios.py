@@ -533,6 +533,7 @@ register_scenario(
             ("tire_compliance", "driveshaft"),
             ("hooke_joint", "driveshaft"),
             ("nonlinear_stiffness", "clutch_damper"),
+            ("cubic_stiffness", "clutch_damper"),
             ("coulomb_friction", "clutch_damper"),
         ],
         speed=("n_e", "engine"),
@@ -584,6 +585,7 @@ register_scenario(
             ("clutch_stick_slip", "clutch"),
             ("gear_lash", "driveshaft"),
             ("nonlinear_stiffness", "driveshaft"),
+            ("cubic_stiffness", "driveshaft"),
         ],
         speed=("n_e", "engine"),
         excitation=_clutch_excitation,
@@ -619,7 +621,11 @@ register_scenario(
                 "k_t", _RIDE["k_t"], 90000.0, 360000.0, "N/m", (), "ours, wheel hop 11 Hz"
             ),
         ],
-        candidates=[("nonlinear_stiffness", "suspension"), ("coulomb_friction", "suspension")],
+        candidates=[
+            ("nonlinear_stiffness", "suspension"),
+            ("cubic_stiffness", "suspension"),
+            ("coulomb_friction", "suspension"),
+        ],
         excitation=_road_excitation,
         paper="nickmehr_2011",
         notes="Nickmehr's quarter car without the seat; our values (quarter of a 1600 kg car). A "

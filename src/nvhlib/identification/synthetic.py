@@ -5,22 +5,18 @@
 noise on every output, and returns a :class:`nvhlib.identification.measurement.Measurement`
 whose ``synthetic`` metadata says exactly how it was made: the generating
 function, the hidden effects and their parameter values, the perturbed
-parameters, the noise level and the seed.  By default (``engine="fitting"``)
-the record is simulated by the same path as the fits
+parameters, the noise level and the seed.  By default (``engine="reference"``)
+the record is simulated by the independent reference simulator
+(:func:`nvhlib.identification.reference.scenario_record`: its own laws and
+integrator, absolute coordinates, started in steady state under the
+record's initial load), which shares no code path with the fits, so that a
+fit tested on the record can see its own convention errors.  With
+``engine="fitting"`` the same truth is simulated by the fits' own path
 (:func:`nvhlib.identification.simulation.simulate_record`, the nonlinear
-simulator's fixed-grid exact integrator) with four times more sub-steps,
-about its first sample (inputs as deviations, elements relaxed at the
-start; the record declares this ``start``).  A fit tested on such a record
-cannot see a convention error the simulator shares with itself.  With
-``engine="reference"`` the same truth is simulated by the independent
-reference simulator (:func:`nvhlib.identification.reference.scenario_record`:
-its own laws and integrator, absolute coordinates, started in steady state
-under the record's initial load), which shares no code path with the fits.
-The records committed in
-``data/measurements`` were made by an earlier, separate fixed-step
-piecewise-affine simulator (its metadata says ``substeps``), and the
-tests also check the elements against analytic answers and between the
-two integrators.
+simulator's fixed-grid exact integrator, with four times more sub-steps,
+about its first sample: inputs as deviations, elements relaxed at the
+start; the record declares this ``start``): kept for effects a user
+registers and the reference has no law for, and for comparing the two.
 
 :func:`write_book_records` regenerates ``data/measurements/``.
 """
@@ -43,6 +39,7 @@ __all__ = [
     "write_book_records",
     "load_book_record",
     "BOOK_RECORDS",
+    "LAW_FORMS",
     "RECORDS_FOLDER",
 ]
 
@@ -117,7 +114,8 @@ def make_record(
     seed=0,
     substeps=16,
     effect_spread=0.25,
-    engine="fitting",
+    engine="reference",
+    forms=None,
 ):
     """Simulate a synthetic measurement record of a scenario.
 
@@ -139,19 +137,26 @@ def make_record(
     seed : int
         Seed of ``numpy.random.default_rng`` (excitation, parameters, noise).
     substeps : int
-        Sub-steps per sample of the simulation.
+        Sub-steps per sample of the simulation (``engine="fitting"`` only).
     effect_spread : float
         Log-uniform spread of the hidden effects' parameters about their
         nominal values (see :func:`true_values`) [1].
-    engine : {"fitting", "reference"}
-        Simulator: the fits' own (default; ``substeps`` applies, the record
-        starts about its first sample), or the independent reference
-        (:func:`nvhlib.identification.reference.scenario_record`, Radau
-        with located events, started in steady state under the initial
-        load of the excitation; ``time`` must then be a length).  The
-        reference knows the effects ``gear_lash``, ``coulomb_friction``,
-        ``nonlinear_stiffness`` (its knee spring), ``tire_compliance``,
+    engine : {"reference", "fitting"}
+        Simulator: the independent reference (default;
+        :func:`nvhlib.identification.reference.scenario_record`, Radau with
+        located events, started in steady state under the initial load of
+        the excitation; ``time`` must be a length or the samples 0, 1/fs,
+        ...), or the fits' own (``substeps`` applies, the record starts
+        about its first sample).  The reference knows the effects
+        ``gear_lash``, ``coulomb_friction``, ``nonlinear_stiffness`` (its
+        knee spring), ``cubic_stiffness``, ``tire_compliance``,
         ``clutch_stick_slip``, ``engine_mount_compliance`` and ``hooke_joint``.
+    forms : dict of str to str, optional
+        Hidden effect -> a law of another form than the candidate's
+        (:data:`LAW_FORMS`: ``{"nonlinear_stiffness": "cubic"}``,
+        ``{"coulomb_friction": "stiction"}``, ``{"gear_lash":
+        "pulling_contact"}``), made by the reference; the truth's
+        ``parameters`` are then those the form was built from.
 
     Returns
     -------
@@ -163,7 +168,8 @@ def make_record(
     Raises
     ------
     ValueError
-        For an unknown ``engine``, or an effect the reference has no law for.
+        For an unknown ``engine``, an effect the reference has no law for, or
+        an unknown form (or ``forms`` with ``engine="fitting"``).
 
     Examples
     --------
@@ -176,6 +182,8 @@ def make_record(
     """
     if engine not in ("fitting", "reference"):
         raise ValueError(f"make_record: engine must be 'fitting' or 'reference', got {engine!r}")
+    if forms and engine != "reference":
+        raise ValueError("make_record: law forms are made by the reference (engine='reference')")
     rng = np.random.default_rng(seed)
     if np.ndim(time) == 0:
         time = np.arange(int(round(float(time) * scenario.sample_rate))) / scenario.sample_rate
@@ -189,28 +197,15 @@ def make_record(
     draft = Measurement(time, excitation, zeros, units, scenario=scenario.name)
     values, truth = true_values(scenario, list(hidden), perturb, rng, effect_spread, draft)
     if engine == "reference":
-        rec = _reference_record(scenario, hidden, values, time, noise, seed)
+        laws = _reference_laws(scenario, hidden, values, forms, draft)
+        rec = _reference_record(scenario, laws, values, time, noise, seed)
         how = rec.metadata["synthetic"]
         how.update(generator="nvhlib.identification.synthetic.make_record", engine="reference")
         how.update(start=how["operating_point"]["start"], perturbation_relative=perturb)
         how["effect_spread_log"] = effect_spread
         how["truth"].update({"effects": [list(h) for h in hidden], "parameters": truth})
+        how["truth"]["forms"] = dict(forms or {})
         return rec
-    problem = build_problem(
-        scenario, draft, effects=list(hidden), parameters=values, start="first_sample"
-    )
-    # the record starts in steady state at the operating speed: the draft's
-    # velocity channels carry it, and the simulation adds the deviations
-    for ch, level in _operating_outputs(scenario, problem.model, values).items():
-        draft.outputs[ch] = draft.outputs[ch] + level
-    clean = problem.simulate(values, substeps=substeps)
-    noisy = {}
-    for ch in scenario.outputs:
-        y = clean.output(ch)
-        sd = noise * np.std(y)
-        if noise > 0:  # a real sensor reads its own noise even where nothing moves
-            sd = max(sd, scenario.noise_floor.get(ch, 0.0))
-        noisy[ch] = y + sd * rng.standard_normal(time.size)
     how = {
         "generator": "nvhlib.identification.synthetic.make_record",
         "seed": seed,
@@ -226,6 +221,27 @@ def make_record(
             "parameters": {k: float(v) for k, v in truth.items()},
         },
     }
+    return _fitting_record(scenario, hidden, values, draft, noise, substeps, rng, how)
+
+
+def _fitting_record(scenario, hidden, values, draft, noise, substeps, rng, how):
+    """The record of a truth made by the fits' own simulator, about its first sample."""
+    time, excitation, units = draft.time, draft.inputs, draft.units
+    problem = build_problem(
+        scenario, draft, effects=list(hidden), parameters=values, start="first_sample"
+    )
+    # the record starts in steady state at the operating speed: the draft's
+    # velocity channels carry it, and the simulation adds the deviations
+    for ch, level in _operating_outputs(scenario, problem.model, values).items():
+        draft.outputs[ch] = draft.outputs[ch] + level
+    clean = problem.simulate(values, substeps=substeps)
+    noisy = {}
+    for ch in scenario.outputs:
+        y = clean.output(ch)
+        sd = noise * np.std(y)
+        if noise > 0:  # a real sensor reads its own noise even where nothing moves
+            sd = max(sd, scenario.noise_floor.get(ch, 0.0))
+        noisy[ch] = y + sd * rng.standard_normal(time.size)
     return Measurement(
         time,
         excitation,
@@ -249,6 +265,7 @@ _REFERENCE_LAWS = {
     "clutch_stick_slip": lambda ref, site, v: ref.StickSlipClutch(
         site, capacity=v[f"kappa_{site}"], static_ratio=v[f"rs_{site}"], signal="F_c"
     ),
+    "cubic_stiffness": lambda ref, site, v: ref.CubicSpring(site, coefficient=v[f"k3_{site}"]),
     # the housing inertia is one the effect fixes (not calibrated), a value all the same
     "engine_mount_compliance": lambda ref, site, v: ref.EngineMount(
         site, inertia=v["J_housing"], stiffness=v["k_mount"], damping=v["c_mount"]
@@ -259,10 +276,45 @@ _REFERENCE_LAWS = {
 }
 
 
-def _reference_record(scenario, hidden, values, time, noise, seed):
-    """The record of a truth made by the independent reference simulator."""
-    from nvhlib.identification import reference
+def _cubic_like_knee(ref, site, v, scale):
+    """A cubic hardening with the knee spring's extra force at the site's peak deflection."""
+    k, knee, ratio = scale.stiffness, v[f"knee_{site}"], v[f"alpha_{site}"]
+    peak = max(scale.peak_deflection, 1.5 * knee)  # a knee beyond the peak: still harden
+    return ref.CubicSpring(site, coefficient=ratio * k * (peak - knee) / peak**3)
 
+
+#: Laws of a different form from the candidate's, for model-form tolerance:
+#: effect -> form -> how the reference writes it (true values, the site's scales).
+#: The candidate of the effect is still the right answer for each (ours).
+LAW_FORMS = {
+    "nonlinear_stiffness": {
+        # smooth k3 delta^3 where the candidate has a knee
+        "cubic": _cubic_like_knee,
+    },
+    "coulomb_friction": {
+        # breakaway 1.5 x the sliding level where the candidate has one level
+        "stiction": lambda ref, site, v, scale: ref.CoulombFriction(
+            site, level=v[f"Tf_{site}"], static=1.5 * v[f"Tf_{site}"]
+        ),
+    },
+    "gear_lash": {
+        # contact damping that may pull where the candidate's contact never pulls
+        "pulling_contact": lambda ref, site, v, scale: ref.GearLash(
+            site, gap=v[f"b_{site}"], clip=False
+        ),
+    },
+}
+
+
+def _reference_laws(scenario, hidden, values, forms, draft):
+    """The reference's laws of the hidden effects (in the form asked for, if any)."""
+    from nvhlib.identification import reference
+    from nvhlib.identification.priors import effect_scale
+
+    forms = dict(forms or {})
+    unknown = sorted(set(forms) - {e for e, _s in hidden})
+    if unknown:
+        raise ValueError(f"make_record: forms for effects that are not hidden: {unknown}")
     laws = []
     for effect, site in hidden:
         if effect not in _REFERENCE_LAWS:
@@ -270,7 +322,24 @@ def _reference_record(scenario, hidden, values, time, noise, seed):
                 f"make_record(engine='reference'): the reference simulator has no law for "
                 f"effect {effect!r} (it knows {', '.join(_REFERENCE_LAWS)})"
             )
-        laws.append(_REFERENCE_LAWS[effect](reference, site, values))
+        if effect not in forms:
+            laws.append(_REFERENCE_LAWS[effect](reference, site, values))
+            continue
+        known = LAW_FORMS.get(effect, {})
+        if forms[effect] not in known:
+            raise ValueError(
+                f"make_record: no form {forms[effect]!r} of effect {effect!r} "
+                f"(known: {sorted(known) or 'none'})"
+            )
+        scale = effect_scale(scenario, draft, site)
+        laws.append(known[forms[effect]](reference, site, values, scale))
+    return laws
+
+
+def _reference_record(scenario, laws, values, time, noise, seed):
+    """The record of a truth made by the independent reference simulator."""
+    from nvhlib.identification import reference
+
     fs = scenario.sample_rate
     duration = time.size / fs
     if not np.allclose(time, np.arange(time.size) / fs, rtol=0, atol=1e-9 / fs):
