@@ -1,19 +1,25 @@
 """Robustness table (noise levels) and confusion matrix (hidden effects) of the diagnosis.
 
 For every scenario and every hidden effect it lists (and ``none``), seeded
-synthetic records are made at output noise levels 0, 1, 2, 5 and 10 % of
-each channel's standard deviation (free parameters perturbed by up to
-+-30 %, effect parameters within exp(+-0.25) of nominal) and diagnosed with
-every candidate of the scenario.  The table gives, per hidden effect and
-noise level, the share of records whose verdict is the hidden effect
-(``none``: an empty verdict); the confusion matrix (rows hidden, columns
-claimed) pools all noise levels.
+synthetic records are made by the independent reference simulator
+(:func:`nvhlib.identification.synthetic.make_record`'s default: its own laws and
+located events, started in steady state under the excitation's initial load) at
+output noise levels 0, 1, 2, 5 and 10 % of each channel's standard deviation
+(free parameters perturbed by up to +-30 %, effect parameters within
+exp(+-0.25) of nominal) and diagnosed with every candidate of the scenario.
+Seven more rows hide a law whose *form* differs from the candidate's
+(:data:`nvhlib.identification.synthetic.LAW_FORMS`: a lash whose contact damping
+may pull, friction with a breakaway 1.5 x its sliding level, a smooth cubic
+hardening where the knee candidate has a knee); for the cubic law a claim of
+either stiffening candidate counts as right.  The table gives, per row and
+noise level, the share of records whose verdict is right (``none``: an empty
+verdict); the confusion matrix (rows hidden, columns claimed) pools all noise
+levels.
 
-Reduced size, so that it finishes in about 12 minutes on two cores (about
-6 minutes per seed): the stored run uses two seeds per cell (each cell is
-then 0, 50 or 100 %), records of 4 s for the drivelines and 5 s for the
-quarter car (the test suite's lengths).
-All diagnoses run in one batch (:func:`nvhlib.identification.diagnosis.diagnose_many`,
+Reduced size, so that it runs in minutes on two cores: the stored run uses two
+seeds per cell (each cell is then 0, 50 or 100 %), records of 4 s for the
+drivelines and 5 s for the quarter car (the test suite's lengths).  All
+diagnoses run in one batch (:func:`nvhlib.identification.diagnosis.diagnose_many`,
 two processes).
 
 Run::
@@ -38,6 +44,38 @@ from nvhlib.identification.scenarios import SCENARIOS
 from nvhlib.identification.synthetic import make_record
 
 NOISE = (0.0, 0.01, 0.02, 0.05, 0.10)
+#: Truths whose law differs in form from every candidate's or from the named
+#: effect's (nvhlib.identification.synthetic.LAW_FORMS): scenario, effect, site,
+#: form, and the claims that count as right (a cubic hardening is a stiffening
+#: spring: the knee candidate or the smooth cubic one).
+STIFFENING = ("nonlinear_stiffness", "cubic_stiffness")
+FORMS = [
+    ("tipin_shuffle", "gear_lash", "driveshaft", "pulling_contact", ("gear_lash",)),
+    ("tipin_shuffle", "coulomb_friction", "clutch_damper", "stiction", ("coulomb_friction",)),
+    (
+        "tipin_shuffle",
+        "nonlinear_stiffness",
+        "clutch_damper",
+        "cubic",
+        STIFFENING,
+    ),
+    ("clutch_stickslip", "gear_lash", "driveshaft", "pulling_contact", ("gear_lash",)),
+    (
+        "clutch_stickslip",
+        "nonlinear_stiffness",
+        "driveshaft",
+        "cubic",
+        STIFFENING,
+    ),
+    ("quarter_car", "coulomb_friction", "suspension", "stiction", ("coulomb_friction",)),
+    (
+        "quarter_car",
+        "nonlinear_stiffness",
+        "suspension",
+        "cubic",
+        STIFFENING,
+    ),
+]
 #: Record length per scenario [s] (as in tests/test_diagnosis.py).
 DURATION = {"tipin_shuffle": 4.0, "clutch_stickslip": 4.0, "quarter_car": 5.0}
 
@@ -48,58 +86,73 @@ def main(argv=None):
     ap.add_argument("--processes", type=int, default=2)
     ap.add_argument("--out", type=Path, default=None, help="JSON file to write")
     args = ap.parse_args(argv)
-    rows, jobs, meta = [], [], []
-    for name, sc in SCENARIOS.items():
-        for effect, site in sc.candidates:
-            rows.append((name, effect, site))
-            hidden = [] if effect == "none" else [(effect, site)]
-            for noise in NOISE:
-                for k in range(args.seeds):
-                    seed = 100 + k
-                    rec = make_record(sc, hidden, time=DURATION[name], noise=noise, seed=seed)
-                    jobs.append({"scenario": sc, "measurement": rec})
-                    meta.append((name, effect, site, noise, seed))
+    rows = [(n, e, s, None, (e,)) for n, sc in SCENARIOS.items() for e, s in sc.candidates]
+    rows += FORMS
+    jobs, meta = [], []
+    for row in rows:
+        name, effect, site, form, _right = row
+        sc = SCENARIOS[name]
+        hidden = [] if effect == "none" else [(effect, site)]
+        forms = {effect: form} if form else None
+        for noise in NOISE:
+            for k in range(args.seeds):
+                seed = 100 + k
+                rec = make_record(
+                    sc, hidden, time=DURATION[name], noise=noise, seed=seed, forms=forms
+                )
+                jobs.append({"scenario": sc, "measurement": rec})
+                meta.append((row, noise, seed))
     results = diagnose_many(jobs, processes=args.processes, progress=False)
     records = []
-    for (name, effect, site, noise, seed), d in zip(meta, results, strict=True):
+    for ((name, effect, site, form, right), noise, seed), d in zip(meta, results, strict=True):
         claimed = d.verdict[0] if d.verdict else "none"
         records.append(
             {
                 "scenario": name,
-                "hidden": effect,
+                "hidden": _label(effect, form),
                 "site": site,
+                "form": form,
                 "noise": noise,
                 "seed": seed,
                 "claimed": claimed,
+                "kind": d.kind,
                 "best": d.best.effect,
                 "best_gain": round(d.best.improvement, 4),
-                "correct": claimed == effect,
+                "correct": claimed in right,
             }
         )
     table = []
-    for name, effect, site in rows:
+    for name, effect, site, form, right in rows:
+        label = _label(effect, form)
         cells = []
         for noise in NOISE:
             sel = [
                 r
                 for r in records
-                if (r["scenario"], r["hidden"], r["noise"]) == (name, effect, noise)
+                if (r["scenario"], r["hidden"], r["noise"]) == (name, label, noise)
             ]
             cells.append(sum(r["correct"] for r in sel) / len(sel))
-        table.append({"scenario": name, "hidden": effect, "site": site, "correct_share": cells})
+        table.append(
+            {
+                "scenario": name,
+                "hidden": label,
+                "site": site,
+                "form": form,
+                "right_claims": list(right),
+                "correct_share": cells,
+            }
+        )
     confusion = Counter((f"{r['scenario']}:{r['hidden']}", r["claimed"]) for r in records)
-    lines = [
-        "hidden effect                          " + "".join(f"{100 * n:>6.0f}%" for n in NOISE)
-    ]
+    lines = [f"{'hidden effect':<52}" + "".join(f"{100 * n:>6.0f}%" for n in NOISE)]
     for row in table:
         lines.append(
-            f"{row['scenario'] + ':' + row['hidden']:<39}"
+            f"{row['scenario'] + ':' + row['hidden']:<52}"
             + "".join(f"{100 * c:>6.0f}%" for c in row["correct_share"])
         )
     lines.append("")
     lines.append("confusion, all noise levels (hidden -> claimed: count)")
     for (hid, cl), n in sorted(confusion.items()):
-        lines.append(f"  {hid:<40} -> {cl:<26} {n}")
+        lines.append(f"  {hid:<52} -> {cl:<26} {n}")
     text = "\n".join(lines)
     print(text, flush=True)
     if args.out:
@@ -140,6 +193,11 @@ def main(argv=None):
             f"Share of records whose verdict is the hidden effect ({args.seeds} seed(s) per "
             f"cell), produced {doc['produced']} by `{doc['command']}`.\n\n" + "\n".join(md) + "\n"
         )
+
+
+def _label(effect, form):
+    """Row label: the effect, and the form of its true law where it differs."""
+    return f"{effect} ({form} law)" if form else effect
 
 
 if __name__ == "__main__":

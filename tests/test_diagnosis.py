@@ -17,7 +17,10 @@ record to record: the knee spring's stiffness ratio on the tip-in record has a
 relative sigma of 18 %); a record without a hidden effect must give an empty
 verdict.  On the tip-in records of the issue's list the ladder must add the true
 effect and nothing else, and end within 1.5 x of the held-out error of the true
-model on the same record.
+model on the same record.  Where the true law differs in form from the
+candidate's (a lash whose contact damping may pull, stiction above the sliding
+level, a smooth cubic hardening), the candidate of the same physics must still
+rank first and be claimed.
 
 Each case is diagnosed once, by the pytest-xdist worker that runs its tests (an
 ``xdist_group`` per case; ``make test`` distributes with ``--dist loadgroup``), or,
@@ -170,3 +173,30 @@ def test_no_hidden_effect_gives_empty_verdict(batch, name):
     _rec, d = batch[(name, "none")]
     assert d.verdict == [], str(d)
     assert d.best.effect == "none" or not d.best.claimed
+
+
+#: Truths whose law differs in form from the candidate's (synthetic.LAW_FORMS), on the
+#: tip-in record: effect, site, form, the claims that are right.
+FORM_CASES = [
+    ("gear_lash", "driveshaft", "pulling_contact", {"gear_lash"}),
+    ("coulomb_friction", "clutch_damper", "stiction", {"coulomb_friction"}),
+    ("nonlinear_stiffness", "clutch_damper", "cubic", {"nonlinear_stiffness", "cubic_stiffness"}),
+]
+
+
+@pytest.mark.parametrize(
+    ("effect", "site", "form", "right"),
+    [pytest.param(*c, marks=pytest.mark.xdist_group(f"form-{c[2]}")) for c in FORM_CASES],
+    ids=[c[2] for c in FORM_CASES],
+)
+def test_right_effect_found_when_the_true_law_differs_in_form(effect, site, form, right):
+    """A lash whose contact damping may pull, stiction above the sliding level, a cubic
+    hardening: the candidate of the same physics still ranks first and is claimed."""
+    sc = get_scenario("tipin_shuffle")
+    rec = make_record(sc, [(effect, site)], time=4.0, seed=100, forms={effect: form})
+    assert rec.metadata["synthetic"]["truth"]["forms"] == {effect: form}
+    (d,) = diagnose_many(
+        [{"scenario": sc, "measurement": rec}], processes=PROCESSES, progress=False
+    )
+    assert d.best.effect in right and d.best.site == site, str(d)
+    assert d.verdict == [d.best.effect], str(d)

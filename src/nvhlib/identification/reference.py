@@ -1757,7 +1757,7 @@ def _yoke_lever(lin, conn, name, mounted=False):
     model = lin.model
     for g in model.gear_constraints if mounted else ():
         if model.resolve_dof(g.driven)[0] == body:
-            ratio = sp.sympify(g.ratio)
+            ratio = sp.sympify(g.ratio, strict=True)
             ratio = float(ratio.subs({s: lin.parameters[str(s)] for s in ratio.free_symbols}))
             lever += (1 - 1 / ratio) * lin.output_map(["housing.theta"]).Yq[0]
     return lever
