@@ -1,4 +1,4 @@
-"""Benchmark: diagnose records against the tip-in scenario's 6 candidates.
+"""Benchmark: diagnose records against the tip-in scenario's candidates.
 
 Two records (``--record``):
 
@@ -8,7 +8,8 @@ Two records (``--record``):
   process pool, 2 workers), with the ratio serial/parallel.
 * ``issue13``: the speed point of the missing-physics issue: a 6 s record at
   500 Hz, three channels (the scenario without its powertrain accelerometer),
-  four free parameters, six candidates, diagnosed on 2 processes; budget 60 s.
+  four free parameters, the scenario's candidates (7; the issue asks for 6),
+  diagnosed on 2 processes and then serially; budget 60 s.
   Prints the time of the diagnosis and the machine's load average, since the
   machine is shared.
 
@@ -48,7 +49,7 @@ def ten_seconds():
     print(
         json.dumps(
             {
-                "diagnosis": "10 s record, 6 candidates",
+                "diagnosis": f"10 s record, {len(sc.candidates) - 1} candidates",
                 "serial_s": round(serial, 2),
                 "parallel_2_processes_s": round(par, 2),
                 "ratio": round(serial / par, 2),
@@ -60,7 +61,11 @@ def ten_seconds():
 
 
 def issue13():
-    """The issue's speed point: 6 s at 500 Hz, 3 channels, 4 free parameters, 6 candidates."""
+    """The issue's speed point: 6 s at 500 Hz, 3 channels, 4 free parameters, the candidates.
+
+    The tip-in scenario has 7 candidates since the smooth cubic stiffness joined
+    (the issue asks for 6).  The diagnosis runs on 2 processes and then serially.
+    """
     sc = replace(get_scenario("tipin_shuffle").without("a_pt"), sample_rate=500.0)
     rec = make_record(sc, [("gear_lash", "driveshaft")], time=6.0, seed=1)
     cands = [c for c in sc.candidates if c[0] != "none"]
@@ -68,20 +73,27 @@ def issue13():
     t0 = time.perf_counter()
     d = diagnose(sc, rec, processes=2, progress=False)
     seconds = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    serial = diagnose(sc, rec, processes=1, progress=False)
+    serial_s = time.perf_counter() - t0
     print(
         json.dumps(
             {
                 "diagnosis": "6 s record at 500 Hz",
+                "record": rec.metadata["synthetic"]["engine"],
                 "samples": len(rec.time),
                 "channels": len(sc.outputs),
                 "free_parameters": len(sc.free),
                 "candidates": len(cands),
                 "processes": 2,
                 "seconds": round(seconds, 1),
+                "serial_s": round(serial_s, 1),
+                "ratio": round(serial_s / seconds, 2),
                 "budget_s": 60,
                 "load_average_1_5_15min": [round(x, 2) for x in load],
                 "load_average_after": [round(x, 2) for x in os.getloadavg()],
                 "verdict": d.verdict,
+                "same_verdict_serial": serial.verdict == d.verdict,
             }
         )
     )

@@ -22,8 +22,9 @@ bridged in :func:`workload`):
     integrator at ``dt`` = 1e-5 s, and the Runge-Kutta one (DOP853, rtol 1e-8).
 ``diagnosis_serial``
     The serial work of ``benchmarks/diagnosis_speed.py``: a 10 s tip-in
-    record with hidden driveshaft lash (seed 1), the baseline calibration
-    and the refit of each of the scenario's 6 candidates, in one process.
+    record with hidden driveshaft lash (seed 1, made by the fits' own simulator
+    in both versions), the baseline calibration and the refit of each of the
+    6 candidates both versions have, in one process.
 
 Each child process first runs its workload once untimed (code generation,
 compiled laws; each version has its own code cache; the diagnosis, minutes
@@ -131,11 +132,13 @@ def _diagnosis():
         from nvhlib.nonlinear.piecewise import single_thread_blas
     single_thread_blas()
     sc = get_scenario("tipin_shuffle")
-    try:
-        rec = make_record(sc, [("gear_lash", "driveshaft")], time=10.0, seed=1)
-    except TypeError:  # before the engine: duration=
-        rec = make_record(sc, [("gear_lash", "driveshaft")], duration=10.0, seed=1)
-    candidates = [c for c in sc.candidates if c[0] != "none"]
+    hidden = [("gear_lash", "driveshaft")]
+    try:  # current: the record made by the fits' own simulator, as before the engine
+        rec = make_record(sc, hidden, time=10.0, seed=1, engine="fitting")
+    except TypeError:  # before the engine: duration=, one simulator
+        rec = make_record(sc, hidden, duration=10.0, seed=1)
+    # the six candidates both versions have (the smooth cubic stiffness came later)
+    candidates = [c for c in sc.candidates if c[0] not in ("none", "cubic_stiffness")]
 
     def values(fit):
         return fit["values"] if isinstance(fit, dict) else fit.values
