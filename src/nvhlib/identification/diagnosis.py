@@ -255,15 +255,16 @@ def ladder(
 
 
 # -- private helpers ---------------------------------------------------------
-_JOB_KEYS = {
-    "scenario",
-    "measurement",
-    "base_effects",
-    "candidates",
-    "train_fraction",
-    "threshold",
-    "start",
-}
+#: Why simulating the record's outputs from its inputs is fair (without, with a speed).
+_OUTPUT_ERROR_WHY = (
+    "the model simulated from the record's inputs, compared on its outputs",
+    "the rigid-body rotation starts at the measured speed, and speed and acceleration "
+    "channels integrate no drift; a drive axis whose measured position would drift "
+    "needs the equation-error diagnose_motion",
+)
+_JOB_KEYS = set(
+    "scenario measurement base_effects candidates train_fraction threshold start".split()
+)
 
 
 @dataclass(frozen=True)
@@ -355,6 +356,8 @@ def _assemble(job, base, results):
         base.comparison,
         best_cmp or base.comparison,
         assessment,
+        "output-error",
+        _OUTPUT_ERROR_WHY[scenario.speed is not None],
     )
 
 
@@ -472,7 +475,11 @@ def _run(tasks, processes, progress):
 
     if processes == 1 or not _picklable(tasks[0]):
         # one process asked for, or a scenario defined in a notebook: run here
-        return [_refit(t) for t in _bar(tasks, progress)]
+        if progress:
+            from tqdm.auto import tqdm
+
+            tasks = tqdm(tasks, desc="candidate refits")
+        return [_refit(t) for t in tasks]
     return sweep(
         _refit,
         tasks,
@@ -490,11 +497,3 @@ def _picklable(task):
     except Exception:  # pickling errors come in several types
         return False
     return True
-
-
-def _bar(items, progress):
-    if not progress:
-        return items
-    from tqdm.auto import tqdm
-
-    return tqdm(items, desc="candidate refits")

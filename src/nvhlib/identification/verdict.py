@@ -341,6 +341,11 @@ class Diagnosis:
         The best-ranked candidate against the record.
     assessment : Assessment, optional
         What holds (:data:`KINDS`), with the numbers behind it.
+    method : str
+        The comparison used: ``"output-error"`` (the model simulated from the
+        record's inputs, compared on its outputs).
+    method_reason : str
+        Why that comparison suits the record.
     """
 
     scenario: str
@@ -352,6 +357,8 @@ class Diagnosis:
     comparison: object = None
     best_comparison: object = None
     assessment: object = None
+    method: str = "output-error"
+    method_reason: str = ""
 
     @property
     def kind(self):
@@ -403,12 +410,15 @@ class Diagnosis:
             "verdict_kind": self.kind,
             "assessment": self.assessment.as_dict() if self.assessment else None,
             "threshold": self.threshold,
+            "comparison": {"method": self.method, "why": self.method_reason},
         }
 
     def __str__(self):
         lines = [
             f"scenario {self.scenario}; starting model: "
             f"{' + '.join(e for e, _ in self.base_effects) or 'as built'}",
+            f"comparison: {self.method}"
+            + (f" ({self.method_reason})" if self.method_reason else ""),
             f"baseline held-out NRMSE {self.baseline.heldout_error:.4f}",
             f"{'rank':<5}{'effect':<26}{'site':<16}{'held-out':>9}{'gain':>8}{'dBIC':>10}  claim",
         ]
