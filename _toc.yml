@@ -25,6 +25,7 @@ chapters:
       - file: notebooks/effects/tire_compliance
       - file: notebooks/effects/hooke_joint
       - file: notebooks/effects/nonlinear_stiffness
+      - file: notebooks/effects/cubic_stiffness
       - file: notebooks/effects/none
   # - file: notebooks/02_...
   - file: book/api

@@ -42,6 +42,7 @@ from pathlib import Path
 from nvhlib.identification.diagnosis import diagnose_many
 from nvhlib.identification.scenarios import SCENARIOS
 from nvhlib.identification.synthetic import make_record
+from nvhlib.sweep import sweep
 
 NOISE = (0.0, 0.01, 0.02, 0.05, 0.10)
 #: Truths whose law differs in form from every candidate's or from the named
@@ -88,20 +89,12 @@ def main(argv=None):
     args = ap.parse_args(argv)
     rows = [(n, e, s, None, (e,)) for n, sc in SCENARIOS.items() for e, s in sc.candidates]
     rows += FORMS
-    jobs, meta = [], []
-    for row in rows:
-        name, effect, site, form, _right = row
-        sc = SCENARIOS[name]
-        hidden = [] if effect == "none" else [(effect, site)]
-        forms = {effect: form} if form else None
-        for noise in NOISE:
-            for k in range(args.seeds):
-                seed = 100 + k
-                rec = make_record(
-                    sc, hidden, time=DURATION[name], noise=noise, seed=seed, forms=forms
-                )
-                jobs.append({"scenario": sc, "measurement": rec})
-                meta.append((row, noise, seed))
+    meta = [(row, noise, 100 + k) for row in rows for noise in NOISE for k in range(args.seeds)]
+    # the records in parallel too: the reference takes seconds per record
+    recs = sweep(_record, meta, processes=args.processes, progress=False, chunksize=1)
+    jobs = [
+        {"scenario": SCENARIOS[m[0][0]], "measurement": r} for m, r in zip(meta, recs, strict=True)
+    ]
     results = diagnose_many(jobs, processes=args.processes, progress=False)
     records = []
     for ((name, effect, site, form, right), noise, seed), d in zip(meta, results, strict=True):
@@ -193,6 +186,16 @@ def main(argv=None):
             f"Share of records whose verdict is the hidden effect ({args.seeds} seed(s) per "
             f"cell), produced {doc['produced']} by `{doc['command']}`.\n\n" + "\n".join(md) + "\n"
         )
+
+
+def _record(item):
+    """The seeded record of one table cell (top level: runs in worker processes)."""
+    (name, effect, site, form, _right), noise, seed = item
+    hidden = [] if effect == "none" else [(effect, site)]
+    forms = {effect: form} if form else None
+    return make_record(
+        SCENARIOS[name], hidden, time=DURATION[name], noise=noise, seed=seed, forms=forms
+    )
 
 
 def _label(effect, form):

@@ -44,6 +44,7 @@ PROSE_CHAPTERS = [
     "notebooks/09_missing_physics.ipynb",
     "notebooks/effects/clutch_stick_slip.ipynb",
     "notebooks/effects/coulomb_friction.ipynb",
+    "notebooks/effects/cubic_stiffness.ipynb",
     "notebooks/effects/engine_mount_compliance.ipynb",
     "notebooks/effects/gear_lash.ipynb",
     "notebooks/effects/hooke_joint.ipynb",
