@@ -71,6 +71,7 @@ scenarios from a list of hidden laws and an initial load.
 """
 
 import math
+from bisect import bisect_right
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -509,20 +510,11 @@ def _split_with_tyre(model, values, law):
             f"TyreCompliance: site {law.site!r} must be a connection between two bodies of "
             f"model {model.name!r}"
         )
-    _positive(law.inertia, "TyreCompliance.inertia")
-    _positive(law.stiffness, "TyreCompliance.stiffness")
-    if not law.damping >= 0:
-        raise ReferenceError(f"TyreCompliance.damping must be >= 0, got {law.damping!r}")
-    new = Model(f"{model.name}__ref_tyre", model.description)
-    new.bodies = dict(model.bodies)
-    new.elements = {n: e for n, e in model.elements.items() if n != law.site}
-    new.parameter_kinds = dict(model.parameter_kinds)
+    _check_added_body(model, law, "wheel", "tyre")
+    new = model.copy(f"{model.name}__ref_tyre")
+    new.remove_element(law.site)
     body = site.b.partition(".")[0]
     dof = next(iter(model.bodies[body].coordinates))
-    if "wheel" in model.bodies or "tyre" in model.elements:
-        raise ReferenceError(
-            f"TyreCompliance: model {model.name!r} already has a body 'wheel' or an element 'tyre'"
-        )
     Jw, kt, ct = new.parameters("J_ref_wheel k_ref_tyre c_ref_tyre")
     new.add_body("wheel", label="wheels (reference truth)", **{dof: Jw})
     new.add_connection(law.site, site.a, "wheel", k=site.k, c=site.c, kind=site.kind)
@@ -530,6 +522,19 @@ def _split_with_tyre(model, values, law):
     values.update({"J_ref_wheel": law.inertia, "k_ref_tyre": law.stiffness})
     values["c_ref_tyre"] = law.damping
     return new, values
+
+
+def _check_added_body(model, law, body, element):
+    """Refuse a bad added body (inertia, stiffness, damping) or a name the model has."""
+    what = type(law).__name__
+    _positive(law.inertia, f"{what}.inertia")
+    _positive(law.stiffness, f"{what}.stiffness")
+    if not law.damping >= 0:
+        raise ReferenceError(f"{what}.damping must be >= 0, got {law.damping!r}")
+    if body in model.bodies or element in model.elements:
+        raise ReferenceError(
+            f"{what}: model {model.name!r} already has a body {body!r} or an element {element!r}"
+        )
 
 
 def _mount_housing(model, values, law):
@@ -541,14 +546,7 @@ def _mount_housing(model, values, law):
             f"EngineMount: site {law.site!r} must be a torque input on a rotational body of "
             f"model {model.name!r}"
         )
-    _positive(law.inertia, "EngineMount.inertia")
-    _positive(law.stiffness, "EngineMount.stiffness")
-    if not law.damping >= 0:
-        raise ReferenceError(f"EngineMount.damping must be >= 0, got {law.damping!r}")
-    if "housing" in model.bodies or "mounts" in model.elements:
-        raise ReferenceError(
-            f"EngineMount: model {model.name!r} already has a body 'housing' or an element 'mounts'"
-        )
+    _check_added_body(model, law, "housing", "mounts")
     gears = {model.resolve_dof(g.driven)[0]: g for g in model.gear_constraints}
     for g in gears.values():
         if model.resolve_dof(g.driver)[0] in gears:
@@ -938,6 +936,7 @@ class _Engine:
         self.input_names = list(lin.inputs)
         self.time = np.asarray(time, dtype=float)
         self.U = np.array([_signal_array(inputs, name, self.time) for name in self.input_names])
+        self._times = self.time.tolist()  # bisect on floats: the solver asks u(t) per stage
         self.signals = {k: np.asarray(v, dtype=float) for k, v in (signals or {}).items()}
         self.laws, self.replaced = [], {}
         self.mounted = any(isinstance(spec, EngineMount) for spec in hidden)
@@ -954,12 +953,13 @@ class _Engine:
                 self.zindex[idx] = j
                 j += law.state
         self._projectors = {}
+        self._stuck = {}
 
     # inputs and signals: first-order hold between samples
     def u(self, t):
         if not self.input_names:
             return np.zeros(0), np.zeros(0)
-        k = int(np.clip(np.searchsorted(self.time, t, side="right") - 1, 0, self.time.size - 2))
+        k = min(max(bisect_right(self._times, t) - 1, 0), len(self._times) - 2)
         t0, t1 = self.time[k], self.time[k + 1]
         slope = (self.U[:, k + 1] - self.U[:, k]) / (t1 - t0)
         return self.U[:, k] + slope * (t - t0), slope
@@ -1016,11 +1016,14 @@ class _Engine:
         self.B1 += c * np.outer(g, h)
 
     def stuck_set(self, modes):
-        return tuple(
-            i
-            for i, (law, m) in enumerate(zip(self.laws, modes, strict=True))
-            if isinstance(law, _Friction) and m == "stuck"
-        )
+        key = tuple(modes)
+        if key not in self._stuck:
+            self._stuck[key] = tuple(
+                i
+                for i, (law, m) in enumerate(zip(self.laws, key, strict=True))
+                if isinstance(law, _Friction) and m == "stuck"
+            )
+        return self._stuck[key]
 
     def projector(self, stuck):
         """``(Mc, L)``: accelerations ``a = Mc F`` and constraint forces ``phi = L F``."""
@@ -1044,10 +1047,11 @@ class _Engine:
         u, ud = self.u(t)
         F = self.B0 @ u + self.B1 @ ud - self.K @ q - self.C @ v
         n = self.n
-        dFdq, dFdv = -self.K.copy(), -self.C.copy()
-        dFdz = np.zeros((n, self.nz))
         zd = np.zeros(self.nz)
-        dzd = np.zeros((self.nz, 2 * n + self.nz))
+        if jacobian:  # the right-hand side alone is asked far more often
+            dFdq, dFdv = -self.K, -self.C
+            dFdz = np.zeros((n, self.nz))
+            dzd = np.zeros((self.nz, 2 * n + self.nz))
         stuck = self.stuck_set(modes)
         for i, (law, mode) in enumerate(zip(self.laws, modes, strict=True)):
             if i in stuck:
@@ -1065,9 +1069,10 @@ class _Engine:
                     dFdz[:, j] -= law.g * law.dforce_dz(mode)
                 rate, a_d, a_dd, a_z = law.zdot(mode, d, dd, zi, t, self.sig)
                 zd[j] = rate
-                dzd[j, :n] = a_d * law.g
-                dzd[j, n : 2 * n] = a_dd * law.g
-                dzd[j, 2 * n + j] = a_z
+                if jacobian:
+                    dzd[j, :n] = a_d * law.g
+                    dzd[j, n : 2 * n] = a_dd * law.g
+                    dzd[j, 2 * n + j] = a_z
         Mc, L = self.projector(stuck)
         a = Mc @ F
         lam = L @ F
