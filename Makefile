@@ -37,6 +37,14 @@ LINT_PATHS := $(wildcard src tests benchmarks examples .ci/*.py book/_ext)
 
 # Notebooks need the inline backend (figures in the book); only library tests use Agg.
 export PYTHONHASHSEED := 0
+# One BLAS thread per process: the parallelism is in the workers (pytest-xdist, the
+# diagnosis sweep), the matrices are small, so more threads only contend for the cores
+# (a diagnosis runs 10 % slower two workers at a time); and the round-off then does not
+# depend on the machine's core count (it moves a glued 1e-7 error bound of chapter 03
+# in its ninth digit).
+export OPENBLAS_NUM_THREADS := 1
+export OMP_NUM_THREADS := 1
+export MKL_NUM_THREADS := 1
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
 
 .PHONY: help venv lint docstrings bad-input test book notebooks determinism determinism-changed verify-notebooks bench browser-check lock clean distclean
