@@ -14,10 +14,11 @@ parameters within +-15 % (the issue's tolerance; the fits reach about 1-8 % at 2
 noise), or within two of the fit's own standard deviations where the record
 determines a parameter less well than +-7.5 % (there +-15 % is a coin toss from
 record to record: the knee spring's stiffness ratio on the tip-in record has a
-relative sigma of 18 %); a record without a hidden effect must give an empty
-verdict.  On the tip-in records of the issue's list the ladder must add the true
-effect and nothing else, and end within 1.5 x of the held-out error of the true
-model on the same record.  Where the true law differs in form from the
+relative sigma of 18 %, and benchmarks/knee_identifiability.py finds it within +-15 %
+on 6 of 8 such records, within two sigmas on all 8); a record without a hidden
+effect must give an empty verdict.  On the tip-in records of the issue's list the
+ladder must add the true effect and nothing else, and end within 1.5 x of the
+held-out error of the true model on the same record.  Where the true law differs in form from the
 candidate's (a lash whose contact damping may pull, stiction above the sliding
 level, a smooth cubic hardening), the candidate of the same physics must still
 rank first and be claimed.
@@ -30,6 +31,8 @@ the diagnosis of their record as their first step.
 """
 
 import os
+import sys
+from dataclasses import replace
 
 import pytest
 
@@ -43,6 +46,14 @@ from nvhlib.identification.synthetic import make_record
 #: Record length per scenario [s].
 DURATION = {"tipin_shuffle": 4.0, "clutch_stickslip": 4.0, "quarter_car": 5.0}
 LADDER_HIDDEN = [("engine_mount_compliance", "T_e"), ("gear_lash", "driveshaft")]
+#: The ladder's candidates: the two hidden effects and two that are not there.  The
+#: same ladder with every candidate on the book's record (tipin_B) is chapter 09's, whose
+#: assertions nbval checks; here the mechanism, at a third of its cost.
+LADDER_CANDIDATES = [
+    *LADDER_HIDDEN,
+    ("nonlinear_stiffness", "clutch_damper"),
+    ("coulomb_friction", "clutch_damper"),
+]
 
 HIDDEN = [(n, c) for n, sc in SCENARIOS.items() for c in sc.candidates if c[0] != "none"]
 IDS = [f"{n}-{c[0]}" for n, c in HIDDEN]
@@ -56,6 +67,7 @@ def _job(key):
     name, what = key
     sc = get_scenario(name)
     if what == "ladder":
+        sc = _ladder_scenario()
         rec = make_record(sc, LADDER_HIDDEN, time=DURATION[name], seed=12)
     elif what == "none":
         rec = make_record(sc, [], time=DURATION[name], noise=0.02, perturb=0.3, seed=3)
@@ -65,13 +77,18 @@ def _job(key):
     return {"scenario": sc, "measurement": rec}
 
 
+def _ladder_scenario():
+    return replace(get_scenario("tipin_shuffle"), candidates=list(LADDER_CANDIDATES))
+
+
 class _Cases:
     """Diagnoses of the module's cases, computed once.
 
-    Run serially, the first request diagnoses every case in one batch (the
-    refits of all cases share one two-process pool).  Under pytest-xdist
-    (``PYTEST_XDIST_WORKER`` set) the cases are spread over the workers, so
-    each case is diagnosed when a test first asks for it.
+    Run serially, the first request diagnoses every case the selected tests need
+    (``wanted``) in one batch (the refits of all cases share one two-process
+    pool).  Under pytest-xdist (``PYTEST_XDIST_WORKER`` set) the cases are
+    spread over the workers, so each case is diagnosed when a test first asks
+    for it.
     """
 
     KEYS = (
@@ -80,13 +97,15 @@ class _Cases:
         + [("tipin_shuffle", "ladder")]
     )
 
-    def __init__(self):
+    def __init__(self, wanted):
         self.done = {}
+        self.wanted = wanted
         self.batch = not os.environ.get("PYTEST_XDIST_WORKER")
 
     def __getitem__(self, key):
         if key not in self.done:
-            keys = [k for k in self.KEYS if k not in self.done] if self.batch else [key]
+            keys = [k for k in self.KEYS if k not in self.done and k in self.wanted]
+            keys = keys if self.batch and key in keys else [key]
             jobs = [_job(k) for k in keys]
             for k, job, d in zip(
                 keys, jobs, diagnose_many(jobs, processes=PROCESSES, progress=False), strict=True
@@ -96,18 +115,35 @@ class _Cases:
 
 
 @pytest.fixture(scope="module")
-def batch():
+def batch(request):
     """The module's diagnoses, keyed by (scenario, hidden effect | "none" | "ladder")."""
-    return _Cases()
+    return _Cases(_selected_cases(request.session.items))
+
+
+def _selected_cases(items):
+    """The cases the selected tests of this module ask for (``pytest -k`` runs only those)."""
+    wanted = set()
+    for item in items:
+        if getattr(item, "module", None) is not sys.modules[__name__]:
+            continue
+        params = item.callspec.params if hasattr(item, "callspec") else {}
+        if "hidden" in params:
+            wanted.add((params["name"], params["hidden"][0]))
+        elif "effect" in params and "form" not in params:
+            wanted.add(("tipin_shuffle", params["effect"]))
+        elif "name" in params:
+            wanted.add((params["name"], "none"))
+        elif item.originalname == "test_ladder_finds_two_hidden_effects":
+            wanted.add(("tipin_shuffle", "ladder"))
+    return wanted
 
 
 # first in the module: the longest test, started first on a worker of pytest-xdist
 def test_ladder_finds_two_hidden_effects(batch):
     rec, first = batch[("tipin_shuffle", "ladder")]
-    lad = ladder(
-        get_scenario("tipin_shuffle"), rec, processes=PROCESSES, progress=False, first=first
-    )
+    lad = ladder(_ladder_scenario(), rec, processes=PROCESSES, progress=False, first=first)
     assert lad.steps[0] is first
+    assert len(first.candidates) == len(LADDER_CANDIDATES) + 1  # and "none"
     assert sorted(lad.verdict) == sorted(h[0] for h in LADDER_HIDDEN)
     assert lad.errors[-1] < 0.5 * lad.errors[0]
     assert all(b < a for a, b in zip(lad.errors, lad.errors[1:], strict=False))
