@@ -194,6 +194,8 @@ class _Listeners:
         self.reset()
         page.on("console", self._console)
         page.on("pageerror", lambda exc: self.errors.append(f"uncaught exception: {exc}"))
+        page.on("request", self._started)
+        page.on("requestfinished", self._done)
         page.on("requestfailed", self._failed)
         page.on("response", self._response)
         page.route("**/*", self._route)
@@ -201,12 +203,36 @@ class _Listeners:
     def reset(self):
         self.errors = []
         self.blocked = set()
+        self.pending = set()  # a request the last page left open is not this page's
+        self.last_activity = time.monotonic()
+
+    def wait_idle(self, page, timeout_ms, idle_s=0.5):
+        """Wait until no request of the page is open for ``idle_s``.
+
+        Playwright's own "networkidle" state is known to be missed now and then
+        with request routing on (it timed out on a page whose requests had all
+        finished), so the open requests are counted here from the page's events.
+        """
+        end = time.monotonic() + timeout_ms / 1000
+        while self.pending or time.monotonic() - self.last_activity < idle_s:
+            if time.monotonic() > end:
+                raise TimeoutError(f"Timeout {timeout_ms} ms: {len(self.pending)} requests open")
+            page.wait_for_timeout(50)  # lets the page's events arrive
+
+    def _started(self, request):
+        self.pending.add(request)
+        self.last_activity = time.monotonic()
+
+    def _done(self, request):
+        self.pending.discard(request)
+        self.last_activity = time.monotonic()
 
     def _console(self, msg):
         if msg.type == "error" and not any(url in msg.text for url in self.blocked):
             self.errors.append(f"console error: {msg.text}")
 
     def _failed(self, request):
+        self._done(request)
         if request.url not in self.blocked:
             self.errors.append(f"request failed: {request.url} ({request.failure})")
 
@@ -331,7 +357,7 @@ def _check_page(page, state, html, base, path, ids, shots=None):
         try:
             page.goto(base + rel, wait_until="load", timeout=TIMEOUT_MS)
             probe = page.evaluate(_PAGE_PROBE, [MD_ROW.pattern, MD_SEPARATOR.pattern])
-            page.wait_for_load_state("networkidle", timeout=TIMEOUT_MS)
+            state.wait_idle(page, TIMEOUT_MS)
             break
         except Exception as exc:  # a page that cannot be opened is a failure, not a crash
             if attempt == 2 or "Timeout" not in str(exc):
