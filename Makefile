@@ -22,9 +22,13 @@ SCOREBOARD_DEPS := $(shell find src/nvhlib data -type f \( -name '*.py' -o -name
 PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
 RUFF := $(VENV)/bin/ruff
-PYTEST := $(VENV)/bin/pytest
+# Every numerical run goes through .ci/pinned_kernels.py: OpenBLAS's and numpy's AVX2
+# kernels on any x86-64 CPU, so that a CPU with AVX-512 computes the same last bits as
+# the machine that recorded the notebooks' outputs (nbval compares them digit by digit).
+PINNED := $(PY) .ci/pinned_kernels.py
+PYTEST := $(PINNED) $(VENV)/bin/pytest
 JB := $(VENV)/bin/jupyter-book
-JUPYTER := $(VENV)/bin/jupyter
+JUPYTER := $(PINNED) $(VENV)/bin/jupyter
 EXTRAS := dev,mf4,dask
 NB_TIMEOUT ?= 600
 # Notebooks `make determinism` runs twice: every chapter and effect page unless given.
@@ -73,7 +77,7 @@ $(BOOK_STAMP): $(CORE_STAMP)
 
 $(SCOREBOARD): $(CORE_STAMP) $(SCOREBOARD_DEPS)
 	mkdir -p $(@D)
-	$(PY) -m nvhlib reproduce --html --exit-zero > $@.tmp
+	$(PINNED) $(PY) -m nvhlib reproduce --html --exit-zero > $@.tmp
 	mv $@.tmp $@
 
 venv: $(STAMP) ## Create/refresh .venv from requirements.lock (re-runs when pyproject.toml or the lock change)
@@ -141,7 +145,7 @@ verify-notebooks: $(STAMP) ## nbval on the unverified notebooks (or VERIFY="nb .
 bench: $(STAMP) ## Run every benchmarks/*.py script
 	@shopt -s nullglob; scripts=(benchmarks/*.py); \
 	if [ $${#scripts[@]} -eq 0 ]; then echo "No benchmark scripts in benchmarks/."; fi; \
-	for f in "$${scripts[@]}"; do echo "== $$f"; $(PY) "$$f"; done
+	for f in "$${scripts[@]}"; do echo "== $$f"; $(PINNED) $(PY) "$$f"; done
 
 browser-check: $(STAMP) ## Check the built book in headless Chromium (offline); the check's self-test runs first
 	$(PY) .ci/browser_check.py --self-test
