@@ -22,7 +22,8 @@ import os
 import time
 from dataclasses import replace
 
-from nvhlib.identification.diagnosis import _refit, _task, diagnose
+from nvhlib.identification.diagnosis import diagnose
+from nvhlib.identification.refit import refit
 from nvhlib.identification.scenarios import get_scenario
 from nvhlib.identification.synthetic import make_record
 from nvhlib.sweep import single_thread_blas
@@ -33,13 +34,13 @@ def ten_seconds():
     sc = get_scenario("tipin_shuffle")
     rec = make_record(sc, [("gear_lash", "driveshaft")], time=10.0, seed=1)
     t0 = time.perf_counter()
-    base = _refit(_task(sc, rec, [], None, 0.6, None))
+    base = refit(sc, rec)
     t_base = time.perf_counter() - t0
     print(json.dumps({"step": "baseline calibration", "seconds": round(t_base, 2)}))
     serial = t_base
     for cand in [c for c in sc.candidates if c[0] != "none"]:
         t0 = time.perf_counter()
-        _refit(_task(sc, rec, [], cand, 0.6, base.values))
+        refit(sc, rec, cand, start=base.values)
         dt = time.perf_counter() - t0
         serial += dt
         print(json.dumps({"candidate": cand[0], "site": cand[1], "seconds": round(dt, 2)}))

@@ -121,8 +121,19 @@ def _clutch(name):
     return run, check
 
 
+def _refit_function():
+    """``refit(scenario, record, candidate=None, start=None)`` in either version."""
+    try:  # current: the public refit
+        from nvhlib.identification.refit import refit
+
+        return lambda sc, rec, cand=None, start=None: refit(sc, rec, cand, start=start)
+    except ImportError:  # before the engine there was only the diagnosis's worker
+        from nvhlib.identification.diagnosis import _refit, _task
+
+        return lambda sc, rec, cand=None, start=None: _refit(_task(sc, rec, [], cand, 0.6, start))
+
+
 def _diagnosis():
-    from nvhlib.identification.diagnosis import _refit, _task
     from nvhlib.identification.scenarios import get_scenario
     from nvhlib.identification.synthetic import make_record
 
@@ -143,10 +154,12 @@ def _diagnosis():
     def values(fit):
         return fit["values"] if isinstance(fit, dict) else fit.values
 
+    refit = _refit_function()
+
     def run():
-        base = _refit(_task(sc, rec, [], None, 0.6, None))
+        base = refit(sc, rec)
         for cand in candidates:
-            _refit(_task(sc, rec, [], cand, 0.6, values(base)))
+            refit(sc, rec, cand, start=values(base))
         return base
 
     def check(base):

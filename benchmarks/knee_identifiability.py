@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from nvhlib.identification.calibration import build_problem, calibrate
-from nvhlib.identification.diagnosis import _refit, _task
+from nvhlib.identification.refit import refit
 from nvhlib.identification.scenarios import get_scenario
 from nvhlib.identification.synthetic import make_record
 from nvhlib.sweep import sweep
@@ -52,8 +52,8 @@ def one_record(point):
         sc, [EFFECT], time=point["length"], noise=0.02, perturb=0.3, seed=point["seed"]
     )
     truth = rec.metadata["synthetic"]["truth"]["parameters"]
-    base = _refit(_task(sc, rec, [], None, 0.6, None))
-    fit = _refit(_task(sc, rec, [], EFFECT, 0.6, base.values))
+    base = refit(sc, rec)
+    fit = refit(sc, rec, EFFECT, start=base.values)
     # the same local search started at the truth: a lower cost there means the
     # multistart stopped in another basin, not that the record cannot tell
     at_truth = calibrate(build_problem(sc, rec, [EFFECT], parameters=truth, train_fraction=0.6))

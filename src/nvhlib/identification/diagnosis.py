@@ -30,14 +30,11 @@ Candidate refits run in parallel through :func:`nvhlib.sweep.sweep` (local
 processes, or Dask when configured).
 """
 
-import math
 import pickle
-from dataclasses import dataclass
 
-from nvhlib.identification.calibration import build_problem, calibrate, calibrate_multistart
-from nvhlib.identification.compare import compare
 from nvhlib.identification.effects import get_effect
 from nvhlib.identification.evidence import best_channel_gain, evidence, noise_words
+from nvhlib.identification.refit import MIN_HELDOUT_SAMPLES, check_heldout, refit
 from nvhlib.identification.residuals import noise_level
 from nvhlib.identification.signatures import effect_table, signature
 from nvhlib.identification.verdict import BIC_MARGIN, CandidateResult, Diagnosis, Ladder, assess
@@ -53,13 +50,6 @@ __all__ = [
     "signature",
     "effect_table",
 ]
-
-
-#: Fewest samples the held-out part of a record may have.  The relative standard
-#: error of an RMS over n independent samples is about 1/sqrt(2n): 7 % at n = 100,
-#: close to the 10 % fall of one channel's NRMSE that a claim needs (residual
-#: samples are correlated, so 100 is a floor, not a guarantee).
-MIN_HELDOUT_SAMPLES = 100
 
 
 def diagnose(
@@ -267,15 +257,6 @@ _JOB_KEYS = set(
 )
 
 
-@dataclass(frozen=True)
-class _Refit:
-    """One calibrated model variant, scored (what a worker returns)."""
-
-    result: object
-    values: dict
-    comparison: object
-
-
 def _normalise(k, job):
     """A job of :func:`diagnose_many` with defaults filled in and its candidates listed."""
     bad = sorted(set(job) - _JOB_KEYS)
@@ -287,7 +268,7 @@ def _normalise(k, job):
     j = {"base_effects": (), "candidates": None, "train_fraction": 0.6, "threshold": 0.1}
     j.update(job)
     j["start"] = job.get("start")
-    _check_heldout(j["measurement"], j["train_fraction"])
+    check_heldout(j["measurement"], j["train_fraction"])
     j["base_effects"] = [tuple(e) for e in j["base_effects"]]
     sc = j["scenario"]
     cands = j["candidates"]
@@ -365,7 +346,7 @@ def _task(scenario, measurement, base, candidate, train_fraction, start):
     return {
         "scenario": scenario,
         "measurement": measurement,
-        "base": list(base),
+        "base_effects": list(base),
         "candidate": candidate,
         "train_fraction": train_fraction,
         "start": start,
@@ -381,83 +362,8 @@ def _applies(scenario, base_effects, candidate):
 
 
 def _refit(task):
-    """Calibrate one model variant and score it (top level: runs in worker processes)."""
-    sc, meas = task["scenario"], task["measurement"]
-    effects = list(task["base"]) + ([task["candidate"]] if task["candidate"] else [])
-    problem = build_problem(
-        sc, meas, effects, parameters=task["start"], train_fraction=task["train_fraction"]
-    )
-    eff, site = task["candidate"] or ("none", "model")
-    names = []
-    if task["candidate"]:
-        names = [p.name for p in get_effect(eff).apply(_base_model(sc, task["base"]), site)[1]]
-    # an effect's own parameters make the cost multi-modal: scan them first
-    cal = calibrate_multistart(problem, names[:3]) if names else calibrate(problem)
-    problem.values = cal.values
-    cmp_ = compare(problem)
-    N = cal.n_samples
-    bic = N * math.log(max(2 * cal.cost, 1e-300) / N) + len(cal.free) * math.log(N)
-    params = {}
-    for p in cal.free:
-        v, unit = p.shown(cal.estimates[p.name])
-        params[p.name] = {
-            "value": v,
-            "unit": unit,
-            "sigma_relative": cal.sigma[p.name],
-            "identifiable": cal.identifiable[p.name],
-            "value_si": cal.estimates[p.name],
-        }
-    fitted = []
-    if task["candidate"]:
-        for name in names:
-            q = params[name]
-            fitted.append(
-                f"{name} = {q['value']:.3g} +- {q['value'] * q['sigma_relative']:.2g} {q['unit']}"
-            )
-    evidence = [f"explained by {eff} at {site} with " + ", ".join(fitted)] if fitted else []
-    result = CandidateResult(
-        eff,
-        site,
-        cmp_.error(),
-        0.0,
-        0.0,
-        params,
-        evidence,
-        False,
-        cal.warnings,
-        cmp_.residual_tests(),
-        bic,
-        cal.values,
-        cmp_.channel_errors(),
-    )
-    return _Refit(result, cal.values, cmp_)
-
-
-def _base_model(scenario, base):
-    model = scenario.model()
-    for effect, site in base:
-        model = get_effect(effect).apply(model, site)[0]
-    return model
-
-
-def _check_heldout(measurement, train_fraction):
-    """Refuse a train fraction that leaves too short a held-out part to score."""
-    if isinstance(train_fraction, bool) or not isinstance(train_fraction, (int, float)):
-        raise ValueError(f"train_fraction must be a number in (0.2, 1), got {train_fraction!r}")
-    n = len(measurement.time)
-    held = n - int(round(train_fraction * n))
-    if not 0.2 < train_fraction < 1.0 or held < MIN_HELDOUT_SAMPLES:
-        most = (n - MIN_HELDOUT_SAMPLES) / n
-        advice = (
-            f"use train_fraction <= {math.floor(most * 1000) / 1000:g}"
-            if most > 0.2
-            else f"the record needs more than {math.ceil(MIN_HELDOUT_SAMPLES / 0.8)} samples"
-        )
-        raise ValueError(
-            f"train_fraction {train_fraction:g} of a {n}-sample record leaves {held} held-out "
-            f"samples; scoring needs at least {MIN_HELDOUT_SAMPLES} that no fit has seen "
-            f"({advice})"
-        )
+    """One refit of a task made by :func:`_task` (top level: runs in worker processes)."""
+    return refit(**task)
 
 
 def _check_processes(processes):
