@@ -61,6 +61,8 @@ SIZED = {
     "nvhlib.identification.operating_point",
     "nvhlib.identification.evidence",
     "nvhlib.identification.signatures",
+    "nvhlib.identification.refit",
+    "nvhlib.identification.timescales",
 }
 #: Outside this test's owners' files; kept to the rules they were written with.
 UNSIZED = {"nvhlib.core.parameters"}

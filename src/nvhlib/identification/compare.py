@@ -34,11 +34,9 @@ import numpy as np
 from scipy.signal import welch
 
 from nvhlib.identification.residuals import noise_sigma, whiteness  # noqa: F401 (re-exported)
+from nvhlib.identification.timescales import mode_bands, ringing_period
 
-__all__ = ["Comparison", "compare", "nrmse", "BANDS"]
-
-#: Frequency bands [Hz] of the spectral error: shuffle, body/mount, wheel hop, higher.
-BANDS = ((0.5, 5.0), (5.0, 15.0), (15.0, 40.0), (40.0, 100.0))
+__all__ = ["Comparison", "compare", "nrmse"]
 
 
 def nrmse(measured, simulated, reference=0.0):
@@ -209,11 +207,14 @@ class Comparison:
         Returns
         -------
         dict of str to dict
-            ``{"nrmse", "fit_percent", "band_error_db": {band: dB}}`` per channel,
-            plus shuffle features for an acceleration channel when the
-            scenario has them.
+            ``{"nrmse", "fit_percent", "band_error_db": {band: dB}}`` per channel
+            (residual against signal power in each band of
+            :func:`~nvhlib.identification.timescales.mode_bands`, keyed
+            ``"<low>-<high> Hz"``), plus shuffle features for an acceleration
+            channel when the scenario has them.
         """
         w = self.window
+        n = self.time[w].size
         out = {}
         for ch in self.measured:
             y, yh = self.measured[ch][w], self.simulated[ch][w]
@@ -221,12 +222,12 @@ class Comparison:
             f, Syy = welch(y - y.mean(), fs=self.fs, nperseg=min(256, y.size))
             _, See = welch(y - yh, fs=self.fs, nperseg=min(256, y.size))
             bands = {}
-            for lo, hi in BANDS:
+            for lo, hi in mode_bands(self.natural_frequencies, n / self.fs, self.fs):
                 sel = (f >= lo) & (f < hi)
                 if sel.any() and Syy[sel].sum() > 0:
                     with np.errstate(divide="ignore"):  # an exact model gives -inf dB
                         ratio = 10 * np.log10(See[sel].sum() / Syy[sel].sum())
-                    bands[f"{lo:g}-{hi:g} Hz"] = float(ratio)
+                    bands[f"{lo:.3g}-{hi:.3g} Hz"] = float(ratio)
             out[ch] = {"nrmse": e, "fit_percent": 100 * (1 - e), "band_error_db": bands}
             if self.features is not None and ch in self.features.get("channels", ()):
                 out[ch]["shuffle"] = {
@@ -268,13 +269,14 @@ class Comparison:
             energy += (e / self.scale(ch)) ** 2
         return energy
 
-    def windows(self, length=0.2):
+    def windows(self, length=None):
         """Share of the residual energy in consecutive windows.
 
         Parameters
         ----------
-        length : float
-            Window length [s].
+        length : float, optional
+            Window length [s]; default :meth:`ringing_period` (a window per
+            period of the model's lowest mode, whatever the size of the machine).
 
         Returns
         -------
@@ -284,11 +286,23 @@ class Comparison:
             Fraction of the total residual energy (:meth:`residual_energy`)
             in each window [1].
         """
+        length = self.ringing_period() if length is None else length
         n = max(1, int(round(length * self.fs)))
         energy = self.residual_energy()
         k = energy.size // n
         per = energy[: k * n].reshape(k, n).sum(axis=1)
         return self.time[: k * n : n], per / per.sum()
+
+    def ringing_period(self):
+        """Period of the lowest natural frequency that rings within the record.
+
+        Returns
+        -------
+        float
+            :func:`~nvhlib.identification.timescales.ringing_period` of
+            :attr:`natural_frequencies` over the record's length [s].
+        """
+        return ringing_period(self.natural_frequencies, self.time.size / self.fs)
 
     def residual_psd(self, channel, nperseg=256):
         """Welch PSD of the residual of one channel (one-sided, [unit^2/Hz]).

@@ -19,6 +19,8 @@ residual sits cannot tell, and the words say so.
 
 import numpy as np
 
+from nvhlib.identification.timescales import ringing_period
+
 __all__ = [
     "CROSSING_BAND",
     "MAX_COVER",
@@ -169,8 +171,9 @@ def event_window(natural_frequencies, duration):
     """Return how long before and after an event the residual is attributed to it.
 
     One period of the lowest natural frequency that rings within the record
-    (above ``1 / duration``) after the event, a tenth of it before (the
-    event's own time is known only to a sample or two of the model's motion).
+    (:func:`~nvhlib.identification.timescales.ringing_period`) after the event, a
+    tenth of it before (the event's own time is known only to a sample or two
+    of the model's motion).
 
     Parameters
     ----------
@@ -191,8 +194,7 @@ def event_window(natural_frequencies, duration):
     >>> [round(w, 3) for w in event_window([0.0, 4.0, 11.0], duration=5.0)]
     [0.025, 0.25]
     """
-    ringing = [float(f) for f in np.asarray(natural_frequencies, float) if f > 1.0 / duration]
-    after = 1.0 / min(ringing) if ringing else duration / 20
+    after = ringing_period(natural_frequencies, duration)
     return 0.1 * after, after
 
 

@@ -131,14 +131,15 @@ def plot_residual_psd(comparison, channel=None, ax=None, nperseg=256):
     return ax
 
 
-def plot_residual_windows(comparison, length=0.2, ax=None):
+def plot_residual_windows(comparison, length=None, ax=None):
     """Share of the residual energy in consecutive time windows.
 
     Parameters
     ----------
     comparison : nvhlib.identification.compare.Comparison
-    length : float
-        Window length [s].
+    length : float, optional
+        Window length [s]; default a period of the model's lowest mode
+        (:meth:`~nvhlib.identification.compare.Comparison.ringing_period`).
     ax : matplotlib.axes.Axes, optional
 
     Returns
@@ -148,6 +149,7 @@ def plot_residual_windows(comparison, length=0.2, ax=None):
     from nvhlib.viz.plotting import new_axes
 
     ax = new_axes() if ax is None else ax
+    length = comparison.ringing_period() if length is None else length
     starts, share = comparison.windows(length)
     ax.bar(starts, 100 * share, width=length, align="edge", color="C3", alpha=0.8)
     ax.axhline(100 / max(share.size, 1), color="k", lw=0.8, ls="--", label="uniform share")
