@@ -10,12 +10,13 @@ from nominal, 2 % white noise, 200 Hz, 4 s long for the drivelines and 5 s for t
 quarter car (its friction needs the longer record at seed 7); the first 60 %
 calibrates, the rest scores.  The true effect must rank first among *all* the
 scenario's candidates and be claimed, and its refit must recover the effect's
-parameters within +-15 % (the issue's tolerance; the fits reach about 1-8 % at 2 %
+parameters within +-15 % (the issue's tolerance; the fits reach about 0-9 % at 2 %
 noise), or within two of the fit's own standard deviations where the record
 determines a parameter less well than +-7.5 % (there +-15 % is a coin toss from
-record to record: the knee spring's stiffness ratio on the tip-in record has a
-relative sigma of 18 %, and benchmarks/knee_identifiability.py finds it within +-15 %
-on 6 of 8 such records, within two sigmas on all 8); a record without a hidden
+record to record: on the tip-in record the knee spring's stiffness ratio has a
+relative sigma of 18 % and the cubic hardening's k3 one of 29 %, the two parameters of
+the 21 here that need this branch; benchmarks/knee_identifiability.py finds the ratio
+within +-15 % on 6 of 8 such records, within two sigmas on all 8); a record without a hidden
 effect must give an empty verdict.  On the tip-in records of the issue's list the
 ladder must add the true effect and nothing else, and end within 1.5 x of the
 held-out error of the true model on the same record.  Where the true law differs in form from the
