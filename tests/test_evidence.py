@@ -86,3 +86,12 @@ def test_clutch_words_find_the_residual_where_the_torque_is_largest():
     assert words[0] == (
         "100 % of the residual energy lies in the 20 % of the record with the largest s torque"
     )
+
+
+def test_a_residual_free_starting_model_gets_no_words_on_where_it_sits():
+    t = np.arange(0, 2, 1 / FS)
+    twist = np.sin(2 * np.pi * 1.0 * t)
+    for effect in ("gear_lash", "clutch_stick_slip"):
+        cmp_ = _comparison(twist, np.zeros_like(t), [4.0])
+        words = evidence(_candidate(effect), cmp_, None, None)
+        assert words[0].startswith("held-out error"), words  # no "nan %"

@@ -221,17 +221,10 @@ def evidence(cand, base_cmp, cand_cmp, scenario):
     --------
     See :func:`nvhlib.identification.diagnosis.diagnose`, which prints them.
     """
-    eff, site = cand.effect, cand.site
     energy = base_cmp.residual_energy()
-    twist = base_cmp.twists.get(site)
     words = []
-    if eff in ("gear_lash", "coulomb_friction") and twist is not None:
-        words += _event_words(eff, site, base_cmp, energy, twist)
-    elif eff in ("hooke_joint", "engine_mount_compliance", "tire_compliance"):
-        words.append(_spectrum_words(cand, base_cmp, cand_cmp))
-    elif eff in ("nonlinear_stiffness", "clutch_stick_slip") and twist is not None:
-        what = "deflection" if eff == "nonlinear_stiffness" else "torque"
-        words.append(_largest_words(energy, np.abs(twist[0]), f"{site} {what}"))
+    if energy.sum() > 0:  # an exact starting model leaves no residual to place
+        words += _where_words(cand, base_cmp, cand_cmp, energy)
     words.append(
         f"held-out error {cand.heldout_error:.4f} against "
         f"{cand.heldout_error / (1 - cand.improvement) if cand.improvement < 1 else 0:.4f}"
@@ -246,6 +239,20 @@ def evidence(cand, base_cmp, cand_cmp, scenario):
             f"({100 * best_channel_gain(base_ch, cand.channel_errors):+.0f} %)"
         )
     return words
+
+
+def _where_words(cand, base_cmp, cand_cmp, energy):
+    """Where the starting model's residual sits, in the terms of the candidate's effect."""
+    eff, site = cand.effect, cand.site
+    twist = base_cmp.twists.get(site)
+    if eff in ("gear_lash", "coulomb_friction") and twist is not None:
+        return _event_words(eff, site, base_cmp, energy, twist)
+    if eff in ("hooke_joint", "engine_mount_compliance", "tire_compliance"):
+        return [_spectrum_words(cand, base_cmp, cand_cmp)]
+    if eff in ("nonlinear_stiffness", "clutch_stick_slip") and twist is not None:
+        what = "deflection" if eff == "nonlinear_stiffness" else "torque"
+        return [_largest_words(energy, np.abs(twist[0]), f"{site} {what}")]
+    return []
 
 
 def _event_words(eff, site, base_cmp, energy, twist):
