@@ -34,7 +34,7 @@ import pickle
 
 from nvhlib.identification.effects import get_effect
 from nvhlib.identification.evidence import best_channel_gain, evidence, noise_words
-from nvhlib.identification.refit import MIN_HELDOUT_SAMPLES, check_heldout, refit
+from nvhlib.identification.refit import MIN_HELDOUT_SAMPLES, base_model, check_heldout, refit
 from nvhlib.identification.residuals import noise_level
 from nvhlib.identification.signatures import effect_table, signature
 from nvhlib.identification.verdict import BIC_MARGIN, CandidateResult, Diagnosis, Ladder, assess
@@ -354,11 +354,8 @@ def _task(scenario, measurement, base, candidate, train_fraction, start):
 
 
 def _applies(scenario, base_effects, candidate):
-    model = scenario.model()
-    for effect, site in base_effects:
-        model, _f, _x = get_effect(effect).apply(model, site)
     effect, site = candidate
-    return site in get_effect(effect).sites(model)
+    return site in get_effect(effect).sites(base_model(scenario, base_effects))
 
 
 def _refit(task):

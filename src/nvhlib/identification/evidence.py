@@ -263,7 +263,7 @@ def _event_words(eff, site, base_cmp, energy, twist):
     if not cross.size:
         return []
     dt = t[1] - t[0]
-    before, after = event_window(base_cmp.natural_frequencies, t[-1] - t[0] + dt)
+    before, after = event_window(base_cmp.natural_frequencies, t.size / base_cmp.fs)
     near = np.zeros(t.size, bool)
     for c in cross:
         near[max(0, c - int(round(before / dt))) : c + int(round(after / dt)) + 1] = True

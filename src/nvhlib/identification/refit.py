@@ -23,7 +23,7 @@ from nvhlib.identification.compare import Comparison, compare
 from nvhlib.identification.effects import get_effect
 from nvhlib.identification.verdict import CandidateResult
 
-__all__ = ["MIN_HELDOUT_SAMPLES", "Refit", "check_heldout", "refit"]
+__all__ = ["MIN_HELDOUT_SAMPLES", "Refit", "base_model", "check_heldout", "refit"]
 
 #: Fewest samples the held-out part of a record may have.  The relative standard
 #: error of an RMS over n independent samples is about 1/sqrt(2n): 7 % at n = 100,
@@ -100,9 +100,7 @@ def refit(scenario, measurement, candidate=None, base_effects=(), start=None, tr
     eff, site = candidate or ("none", "model")
     names = []
     if candidate:
-        names = [
-            p.name for p in get_effect(eff).apply(_base_model(scenario, base_effects), site)[1]
-        ]
+        names = [p.name for p in get_effect(eff).apply(base_model(scenario, base_effects), site)[1]]
     # an effect's own parameters make the cost multi-modal: scan them first
     cal = calibrate_multistart(problem, names[:3]) if names else calibrate(problem)
     problem.values = cal.values
@@ -188,7 +186,29 @@ def check_heldout(measurement, train_fraction):
         )
 
 
-def _base_model(scenario, base_effects):
+def base_model(scenario, base_effects):
+    """The scenario's model with the accepted effects added.
+
+    Parameters
+    ----------
+    scenario : nvhlib.identification.scenarios.Scenario
+        The scenario.
+    base_effects : sequence of tuple of str
+        ``(effect, site)`` pairs, applied in order.
+
+    Returns
+    -------
+    nvhlib.core.model.Model
+        A new model (the scenario's is not changed).
+
+    Examples
+    --------
+    >>> from nvhlib.identification.scenarios import get_scenario
+    >>> sc = get_scenario("tipin_shuffle")
+    >>> m = base_model(sc, [("gear_lash", "driveshaft")])
+    >>> len(m.extra_elements) > len(sc.model().extra_elements)
+    True
+    """
     model = scenario.model()
     for effect, site in base_effects:
         model = get_effect(effect).apply(model, site)[0]
